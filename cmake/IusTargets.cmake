@@ -1,0 +1,21 @@
+# Helpers shared by every module's CMakeLists.txt.
+
+# ius_add_library(<name> SOURCES ... [PUBLIC_LIBS ...] [PRIVATE_LIBS ...])
+# A static library whose headers are included as "<area>/<module>/<file>.hpp" relative to src/.
+function(ius_add_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_LIBS;PRIVATE_LIBS" ${ARGN})
+  add_library(${name} STATIC ${ARG_SOURCES})
+  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(${name} PUBLIC ${ARG_PUBLIC_LIBS} PRIVATE ${ARG_PRIVATE_LIBS})
+endfunction()
+
+# ius_add_test(<name> SOURCES ... LIBS ... [LABELS ...])
+# A Catch2 v2 test executable; each TEST_CASE becomes one ctest test.
+function(ius_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ius_test_support ${ARG_LIBS})
+  target_compile_definitions(${name} PRIVATE IUS_BOARDS_DIR="${IUS_BOARDS_DIR}"
+                                             IUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  catch_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}")
+endfunction()

@@ -1,0 +1,23 @@
+# Each part of the system is a folder; each module in it is a library the processes and tests link.
+# A module is added when its folder has a CMakeLists.txt, so parts can land independently.
+set(IUS_MODULES
+    common
+    board
+    control/model
+    control/surface
+    control/controller
+    control/safety
+    control/runtime
+    drivers/can
+    drivers/canopen
+    drivers/ft
+    drivers/camera
+    ipc
+    sim
+    perception
+    apps)
+foreach(module ${IUS_MODULES})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()

@@ -1,0 +1,196 @@
+#pragma once
+// A board is the data that describes one hardware set-up (or the simulated one): the robot, its
+// buses and nodes, sensors, rates, CPU placement, gains and safety limits. Every process reads it
+// at start-up; nothing in src/ branches on which board it is.
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace ius::board {
+
+inline constexpr int kArmDof = 7;
+using Vector3 = Eigen::Vector3d;
+using Vector6 = Eigen::Matrix<double, 6, 1>;
+using JointArray = Eigen::Matrix<double, kArmDof, 1>;
+
+// A rigid offset: translation (m) and roll-pitch-yaw (rad, URDF convention).
+struct Offset {
+  Vector3 xyz = Vector3::Zero();
+  Vector3 rpy = Vector3::Zero();
+};
+
+// A rigid body attached to the flange (probe, camera, F/T sensor, clamp).
+struct Payload {
+  std::string name;
+  double mass_kg = 0.0;
+  Vector3 com_m = Vector3::Zero();  // in the flange frame
+  // Inertia about the CoM in flange axes: ixx iyy izz ixy ixz iyz (kg m^2).
+  Vector6 inertia = Vector6::Zero();
+};
+
+struct ToolFrame {
+  std::string name;
+  Offset on_flange;
+};
+
+struct Robot {
+  std::filesystem::path urdf;  // absolute, resolved against the board folder
+  std::string base_link;
+  std::string flange_link;
+  Vector3 gravity = Vector3(0.0, 0.0, -9.81);
+  std::vector<ToolFrame> frames;  // at least probe_tcp and camera
+  std::vector<Payload> payloads;
+};
+
+struct Control {
+  double rate_hz = 1000.0;
+  int rt_cpu = 0;
+  int rt_priority = 80;
+};
+
+struct SurfaceGains {
+  // rho = (s1, s2, d, eps_x, eps_y, eps_z): N/m for the first three, Nm/rad for the rest.
+  Vector6 stiffness = Vector6::Zero();
+  double damping_ratio = 0.7;
+};
+
+struct JointGains {
+  JointArray stiffness = JointArray::Zero();  // Nm/rad
+  double damping_ratio = 0.7;
+};
+
+struct NullspaceGains {
+  double stiffness = 0.0;  // Nm/rad
+  double damping = 0.0;    // Nm s/rad
+  JointArray posture = JointArray::Zero();
+};
+
+struct Gains {
+  SurfaceGains surface;
+  JointGains joint;
+  NullspaceGains nullspace;
+  JointArray gravity_comp_damping = JointArray::Zero();  // Nm s/rad
+};
+
+struct JointLimits {
+  JointArray position_min = JointArray::Zero();
+  JointArray position_max = JointArray::Zero();
+  JointArray velocity_max = JointArray::Zero();
+  JointArray torque_max = JointArray::Zero();
+  JointArray braking_decel = JointArray::Zero();  // rad/s^2, for braking distance
+  double torque_rate_max_nm_per_s = 1000.0;
+};
+
+struct ForceLimits {
+  double contact_warn_n = 2.0;
+  double contact_limit_n = 3.0;
+  double total_limit_n = 5.0;
+};
+
+struct Plane {
+  Vector3 point = Vector3::Zero();
+  Vector3 normal = Vector3::UnitZ();  // unit, pointing into the allowed side
+};
+
+struct InputAges {  // seconds
+  double joints = 0.003;
+  double ft = 0.005;
+  double mesh = 1.0e9;  // a mesh does not go stale by default
+  double command = 0.5;
+};
+
+struct Limits {
+  JointLimits joints;
+  ForceLimits force;
+  double probe_speed_max_m_s = 0.05;
+  Vector3 workspace_min = Vector3::Zero();
+  Vector3 workspace_max = Vector3::Zero();
+  Plane keep_out;  // the table; the probe stays on the normal's side by keep_out_margin_m
+  double keep_out_margin_m = 0.01;
+  double penetration_max_m = 0.01;
+  double orientation_max_rad = 0.35;
+  InputAges input_age_s;
+  int overrun_cycles_max = 3;           // consecutive overruns before a stop
+  double retreat_distance_m = 0.01;     // reflex retreat along the normal
+  double stop1_duration_s = 0.3;        // category-1 stop: damping, then torque off
+};
+
+enum class BusDriver { kVirtual, kSocketCan };
+
+struct Bus {
+  std::string name;
+  BusDriver driver = BusDriver::kVirtual;
+  std::string interface;  // virtual bus name, or SocketCAN ifname
+  std::uint32_t bitrate = 1000000;
+  bool fd = false;
+  std::uint32_t data_bitrate = 0;  // CAN FD data phase; 0 when fd is false
+};
+
+struct Drive {
+  std::string joint;  // URDF joint name
+  std::string bus;
+  int node_id = 0;
+  double gear_ratio = 1.0;
+  double encoder_counts_per_rev = 0.0;  // motor-side counts per motor revolution
+  double rated_torque_mnm = 0.0;        // 0x6076, motor side
+  int direction = 1;                    // +1 or -1: drive sign relative to the URDF axis
+};
+
+struct ForceTorqueSensor {
+  std::string model;  // "ati_netft_can"
+  std::string bus;
+  std::uint32_t base_id = 0;
+  double counts_per_force = 1.0;   // counts per N
+  double counts_per_torque = 1.0;  // counts per Nm
+  double force_range_n = 0.0;
+  double torque_range_nm = 0.0;
+  Offset on_flange;  // sensor frame
+  double rate_hz = 1000.0;
+};
+
+struct Camera {
+  std::string source;  // "sim", "v4l2", "recording"
+  std::string color_device;
+  std::string depth_device;
+  int width = 640;
+  int height = 480;
+  double fx = 0, fy = 0, cx = 0, cy = 0;  // depth intrinsics (px); colour is registered to depth
+  double depth_unit_m = 0.001;
+  double min_range_m = 0.1;
+  double max_range_m = 2.0;
+};
+
+struct Markers {
+  std::string dictionary;  // an OpenCV aruco dictionary name, e.g. DICT_4X4_50
+  double size_m = 0.0;
+  std::vector<int> ids;
+};
+
+struct Board {
+  std::string name;
+  std::filesystem::path directory;
+  bool simulated = true;
+  Robot robot;
+  Control control;
+  Gains gains;
+  Limits limits;
+  std::vector<Bus> buses;
+  std::vector<Drive> drives;
+  std::optional<ForceTorqueSensor> ft;
+  std::optional<Camera> camera;
+  std::optional<Markers> markers;
+
+  const ToolFrame* frame(const std::string& frame_name) const;
+  const Bus* bus(const std::string& bus_name) const;
+};
+
+// Loads and validates <dir>/board.yaml (or a yaml file given directly). Throws BoardError naming
+// the file, the field path, the value found and what was expected; nothing partial is returned.
+Board loadBoard(const std::filesystem::path& dir_or_file);
+
+}  // namespace ius::board

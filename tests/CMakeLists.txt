@@ -1,0 +1,9 @@
+add_subdirectory(support)
+# Test folders mirror src/; each is added when it has a CMakeLists.txt.
+set(IUS_TEST_DIRS board model surface controller safety runtime can canopen ft camera ipc sim perception
+                  integration)
+foreach(dir ${IUS_TEST_DIRS})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
