@@ -1,0 +1,31 @@
+#pragma once
+// What the RT surface query returns for one query point p (the probe TCP), all in the base frame.
+// Produced by control/surface, consumed by the controller (rho, J_rho) and the safety monitor.
+#include <Eigen/Core>
+
+namespace ius::surface {
+
+struct SurfacePoint {
+  bool valid = false;
+  int triangle = -1;                                 // index of the closest triangle
+  Eigen::Vector3d barycentric = Eigen::Vector3d::Zero();  // of the closest point in it
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();        // closest point on the mesh
+  // Distance from the surface, positive on the outside. The sign comes from the angle-weighted
+  // pseudo-normal of the closest feature (face, edge or vertex), so it is exact for closed and
+  // open meshes alike.
+  double signed_distance = 0.0;
+  // Smooth unit normal: vertex normals interpolated with the barycentrics, so it is continuous
+  // when the closest point crosses an edge. It sets the desired probe orientation.
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  // Tangent frame, columns (t1, t2, normal), right-handed; t1 is the interpolated chart
+  // direction of s1 projected on the tangent plane. Continuous like the normal.
+  Eigen::Matrix3d frame = Eigen::Matrix3d::Identity();
+  Eigen::Vector2d s = Eigen::Vector2d::Zero();  // chart coordinates (m)
+  // Exact derivatives with respect to the query point p, for J_rho:
+  Eigen::Matrix<double, 2, 3> ds_dp = Eigen::Matrix<double, 2, 3>::Zero();
+  Eigen::Vector3d dd_dp = Eigen::Vector3d::Zero();          // gradient of signed_distance
+  Eigen::Matrix3d dnormal_dp = Eigen::Matrix3d::Zero();     // d normal / d p
+  Eigen::Matrix3d dtangent1_dp = Eigen::Matrix3d::Zero();   // d t1 / d p
+};
+
+}  // namespace ius::surface
