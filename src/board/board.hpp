@@ -149,7 +149,7 @@ struct ForceTorqueSensor {
   double counts_per_torque = 1.0;  // counts per Nm
   double force_range_n = 0.0;
   double torque_range_nm = 0.0;
-  Offset on_flange;  // sensor frame
+  Offset on_flange;  // sensor frame: robot.frames["ft_sensor"]
   double rate_hz = 1000.0;
 };
 

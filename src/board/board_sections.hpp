@@ -1,0 +1,22 @@
+#pragma once
+// One parser per board section; each validates its own fields. Cross-section checks (a drive's
+// bus exists, node ids are unique) are in board_loader.cpp.
+#include <filesystem>
+
+#include "board/board.hpp"
+#include "board/yaml_field.hpp"
+
+namespace ius::board {
+
+Offset parseOffset(const YamlField& field);
+void parseRobot(const YamlField& field, const std::filesystem::path& board_dir, Robot& robot);
+void parseControl(const YamlField& field, Control& control);
+void parseGains(const YamlField& field, Gains& gains);
+void parseLimits(const YamlField& field, Limits& limits);
+void parseBuses(const YamlField& field, std::vector<Bus>& buses);
+void parseDrives(const YamlField& field, std::vector<Drive>& drives);
+ForceTorqueSensor parseForceTorque(const YamlField& field);
+Camera parseCamera(const YamlField& field);
+Markers parseMarkers(const YamlField& field);
+
+}  // namespace ius::board
