@@ -9,6 +9,9 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
 set(CMAKE_C_FLAGS_RELEASE "-O2 -DNDEBUG")
 
+# Development aid while parts land in parallel: build only these src modules / test folders.
+set(IUS_ONLY "" CACHE STRING "If set, only these src/ modules (e.g. board;control/model)")
+set(IUS_ONLY_TESTS "" CACHE STRING "If set, only these tests/ and tools/bench/ folders")
 option(IUS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 add_compile_options(-Wall -Wextra -Werror)

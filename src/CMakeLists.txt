@@ -17,6 +17,9 @@ set(IUS_MODULES
     perception
     apps)
 foreach(module ${IUS_MODULES})
+  if(IUS_ONLY AND NOT module IN_LIST IUS_ONLY)
+    continue()
+  endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()
