@@ -3,6 +3,7 @@
 set(IUS_MODULES
     common
     board
+    geometry
     control/model
     control/surface
     control/controller
