@@ -5,10 +5,8 @@
      IEEE RA-L 2019 (masses, link-frame CoMs, barycentric inertias). Each link frame is the DH frame.
      The probe and camera payloads are not here: the board adds them to model and plant. -->
 <robot name="panda_sim">
-  <link name="panda_link0">
-    <inertial><origin xyz="-0.041 0 0.05" rpy="0 0 0"/><mass value="2.9"/>
-      <inertia ixx="0.008" ixy="0" ixz="0" iyy="0.009" iyz="0" izz="0.009"/></inertial>
-  </link>
+  <!-- The base is fixed to the table: its inertia plays no part (and KDL rejects a root inertia). -->
+  <link name="panda_link0"/>
   <joint name="panda_joint1" type="revolute">
     <parent link="panda_link0"/><child link="panda_link1"/>
     <origin xyz="0 0 0.333" rpy="0 0 0"/>
