@@ -1,0 +1,165 @@
+// The board loader: the sim board loads, and every kind of bad input is an error that names the
+// file, the field path, the value and what was expected.
+#include <filesystem>
+#include <fstream>
+#include <functional>
+
+#include <catch2/catch.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include "board/board.hpp"
+#include "board/board_error.hpp"
+
+namespace {
+
+using namespace ius;
+using Catch::Matchers::Contains;
+namespace fs = std::filesystem;
+
+const fs::path kSimBoard = fs::path(IUS_BOARDS_DIR) / "sim";
+
+// Copies the sim board to a scratch folder, applies `edit` to its YAML and returns the folder.
+fs::path editedBoard(const std::string& tag, const std::function<void(YAML::Node&)>& edit) {
+  const fs::path dir = fs::temp_directory_path() / ("ius_board_test_" + tag);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  fs::copy_file(kSimBoard / "panda.urdf", dir / "panda.urdf");
+  YAML::Node root = YAML::LoadFile((kSimBoard / "board.yaml").string());
+  edit(root);
+  std::ofstream(dir / "board.yaml") << YAML::Dump(root);
+  return dir;
+}
+
+std::string loadError(const fs::path& dir) {
+  try {
+    board::loadBoard(dir);
+  } catch (const board::BoardError& error) {
+    return error.what();
+  }
+  FAIL("the board was accepted");
+  return {};
+}
+
+}  // namespace
+
+TEST_CASE("the sim board loads with every section", "[board]") {
+  const board::Board board = board::loadBoard(kSimBoard);
+  CHECK(board.name == "sim");
+  CHECK(board.simulated);
+  CHECK(fs::is_regular_file(board.robot.urdf));
+  CHECK(board.control.rate_hz == 1000.0);
+  REQUIRE(board.frame("probe_tcp") != nullptr);
+  REQUIRE(board.frame("camera") != nullptr);
+  CHECK(board.limits.force.contact_warn_n == 2.0);
+  CHECK(board.limits.force.contact_limit_n == 3.0);
+  CHECK(board.limits.joints.torque_rate_max_nm_per_s == 1000.0);
+  CHECK(board.drives.size() == 7);
+  REQUIRE(board.ft.has_value());
+  CHECK(board.bus(board.ft->bus) != nullptr);
+  CHECK(board.ft->on_flange.xyz.z() == board.frame("ft_sensor")->on_flange.xyz.z());
+  REQUIRE(board.camera.has_value());
+  REQUIRE(board.markers.has_value());
+  CHECK(board.markers->ids.size() == 4);
+}
+
+TEST_CASE("a missing field names its path", "[board][bad-input]") {
+  const auto dir = editedBoard("missing", [](YAML::Node& b) { b["control"].remove("rate_hz"); });
+  const std::string error = loadError(dir);
+  CHECK_THAT(error, Contains("board.yaml") && Contains("control.rate_hz") && Contains("(missing)"));
+}
+
+TEST_CASE("a wrong type names the value and what was expected", "[board][bad-input]") {
+  const auto dir = editedBoard("type", [](YAML::Node& b) { b["control"]["rate_hz"] = "fast"; });
+  CHECK_THAT(loadError(dir), Contains("control.rate_hz = 'fast'") && Contains("expected a finite number"));
+}
+
+TEST_CASE("an out-of-range value is rejected with the range", "[board][bad-input]") {
+  const auto dir = editedBoard("range", [](YAML::Node& b) { b["control"]["rt_priority"] = 150; });
+  CHECK_THAT(loadError(dir), Contains("control.rt_priority = '150'") && Contains("[1, 99]"));
+}
+
+TEST_CASE("a negative force limit is rejected", "[board][bad-input]") {
+  const auto dir = editedBoard("force", [](YAML::Node& b) {
+    b["limits"]["force"]["contact_limit_n"] = -3;
+  });
+  CHECK_THAT(loadError(dir), Contains("limits.force.contact_limit_n = '-3'") && Contains("> 0"));
+}
+
+TEST_CASE("a force limit below its warning level is rejected", "[board][bad-input]") {
+  const auto dir = editedBoard("warn", [](YAML::Node& b) {
+    b["limits"]["force"]["contact_limit_n"] = 1.5;
+  });
+  CHECK_THAT(loadError(dir), Contains("contact_limit_n = '1.5'") && Contains("contact_warn_n"));
+}
+
+TEST_CASE("a misspelt key is rejected instead of ignored", "[board][bad-input]") {
+  const auto dir = editedBoard("typo", [](YAML::Node& b) {
+    b["gains"]["surface"]["stifness"] = b["gains"]["surface"]["stiffness"];
+  });
+  CHECK_THAT(loadError(dir), Contains("gains.surface.stifness") && Contains("unknown field"));
+}
+
+TEST_CASE("a list of the wrong length is rejected", "[board][bad-input]") {
+  const auto dir = editedBoard("length", [](YAML::Node& b) {
+    YAML::Node stiffness;
+    for (int i = 0; i < 5; ++i) stiffness.push_back(100);
+    b["gains"]["surface"]["stiffness"] = stiffness;
+  });
+  CHECK_THAT(loadError(dir), Contains("gains.surface.stiffness") && Contains("a list of 6 numbers"));
+}
+
+TEST_CASE("joint limits must be ordered", "[board][bad-input]") {
+  const auto dir = editedBoard("order", [](YAML::Node& b) {
+    b["limits"]["joints"]["position_max"][3] = -3.5;
+  });
+  CHECK_THAT(loadError(dir), Contains("limits.joints.position_max") && Contains("position_min"));
+}
+
+TEST_CASE("a drive on an unknown bus is rejected", "[board][bad-input]") {
+  const auto dir = editedBoard("bus", [](YAML::Node& b) { b["drives"][2]["bus"] = "can9"; });
+  CHECK_THAT(loadError(dir), Contains("drives[2].bus = 'can9'") && Contains("a bus in 'buses'"));
+}
+
+TEST_CASE("two nodes with one id on one bus are rejected", "[board][bad-input]") {
+  const auto dir = editedBoard("node", [](YAML::Node& b) {
+    b["drives"][1]["node_id"] = b["drives"][0]["node_id"].as<int>();
+  });
+  CHECK_THAT(loadError(dir), Contains("drives[1].node_id") && Contains("not used by another node"));
+}
+
+TEST_CASE("a node id outside CANopen's range is rejected", "[board][bad-input]") {
+  const auto dir = editedBoard("nodeid", [](YAML::Node& b) { b["drives"][0]["node_id"] = 200; });
+  CHECK_THAT(loadError(dir), Contains("drives[0].node_id = '200'") && Contains("[1, 127]"));
+}
+
+TEST_CASE("a missing URDF is rejected with the folder searched", "[board][bad-input]") {
+  const auto dir = editedBoard("urdf", [](YAML::Node& b) { b["robot"]["urdf"] = "nope.urdf"; });
+  CHECK_THAT(loadError(dir), Contains("robot.urdf = 'nope.urdf'") && Contains("a URDF file"));
+}
+
+TEST_CASE("a required tool frame is missing", "[board][bad-input]") {
+  const auto dir = editedBoard("frame", [](YAML::Node& b) { b["robot"]["frames"].remove("probe_tcp"); });
+  CHECK_THAT(loadError(dir), Contains("robot.frames.probe_tcp") && Contains("(missing)"));
+}
+
+TEST_CASE("a non-physical payload inertia is rejected", "[board][bad-input]") {
+  const auto dir = editedBoard("inertia", [](YAML::Node& b) {
+    b["robot"]["payloads"][1]["inertia"][2] = 1.0;  // izz > ixx + iyy
+  });
+  CHECK_THAT(loadError(dir), Contains("robot.payloads[1].inertia") && Contains("triangle inequality"));
+}
+
+TEST_CASE("a keep-out plane needs a non-zero normal", "[board][bad-input]") {
+  const auto dir = editedBoard("normal", [](YAML::Node& b) {
+    for (int i = 0; i < 3; ++i) b["limits"]["keep_out_plane"]["normal"][i] = 0;
+  });
+  CHECK_THAT(loadError(dir), Contains("limits.keep_out_plane.normal") && Contains("non-zero"));
+}
+
+TEST_CASE("an unreadable or malformed file is rejected", "[board][bad-input]") {
+  CHECK_THROWS_WITH(board::loadBoard("/nonexistent/board"), Contains("/nonexistent/board"));
+  const fs::path dir = fs::temp_directory_path() / "ius_board_test_yaml";
+  fs::create_directories(dir);
+  std::ofstream(dir / "board.yaml") << "name: [unclosed\n";
+  CHECK_THROWS_WITH(board::loadBoard(dir), Contains("not valid YAML"));
+}
