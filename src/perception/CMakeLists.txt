@@ -1,0 +1,10 @@
+# Perception: simulated RGB-D scene, ArUco plane localisation, TSDF fusion to a mesh, view planning.
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d aruco)
+find_package(Threads REQUIRED)
+
+ius_add_library(ius_perception
+  SOURCES core/camera_intrinsics.cpp core/aruco_dictionary.cpp
+          scene/triangle_bvh.cpp scene/sim_scene.cpp scene/rgbd_renderer.cpp
+          localise/plane_fit.cpp localise/marker_plane.cpp
+  PUBLIC_LIBS Eigen3::Eigen ${OpenCV_LIBS} Threads::Threads)
+target_include_directories(ius_perception SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -1,0 +1,1 @@
+ius_add_test(test_perception_scene SOURCES test_scene_render.cpp LIBS ius_perception)
