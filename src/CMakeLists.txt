@@ -12,6 +12,7 @@ set(IUS_MODULES
     drivers/can
     drivers/canopen
     drivers/ft
+    drivers/emulators
     drivers/camera
     ipc
     sim
