@@ -1,0 +1,77 @@
+#include "control/controller/surface_coordinates.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ius::controller {
+namespace {
+
+Matrix3 skew(const Vector3& v) {
+  Matrix3 m;
+  m << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
+  return m;
+}
+
+}  // namespace
+
+Matrix3 desiredProbeRotation(const Matrix3& surface_frame, double psi) {
+  const double c = std::cos(psi);
+  const double s = std::sin(psi);
+  // Rx(pi) * Rz(psi): flips the probe z-axis into the surface, then turns about the normal.
+  Matrix3 flip_then_turn;
+  flip_then_turn << c, -s, 0.0, -s, -c, 0.0, 0.0, 0.0, -1.0;
+  return surface_frame * flip_then_turn;
+}
+
+bool computeSurfaceCoordinates(const model::Transform& tcp_pose,
+                               const model::Jacobian& tcp_jacobian,
+                               const surface::SurfacePoint& point, double psi,
+                               SurfaceCoordinates& out) {
+  if (!point.valid) return false;
+  const Matrix3& frame = point.frame;
+  const Matrix3 desired = desiredProbeRotation(frame, psi);
+
+  // omega_d per unit dp_k = 1/2 sum_i f_i x df_i/dp_k over the columns of F; the constant
+  // Rx(pi) Rz(psi) does not change the angular velocity.
+  const Vector3 t1 = frame.col(0);
+  const Vector3 t2 = frame.col(1);
+  const Vector3 n = frame.col(2);
+  Matrix3 rotation_rate;
+  for (int k = 0; k < 3; ++k) {
+    const Vector3 dt1 = point.dtangent1_dp.col(k);
+    const Vector3 dn = point.dnormal_dp.col(k);
+    const Vector3 dt2 = dn.cross(t1) + n.cross(dt1);
+    rotation_rate.col(k) = 0.5 * (t1.cross(dt1) + t2.cross(dt2) + n.cross(dn));
+  }
+
+  Eigen::Quaterniond error(desired.transpose() * tcp_pose.rotation);
+  error.normalize();
+  if (error.w() < 0.0) error.coeffs() = -error.coeffs();
+
+  const auto linear = tcp_jacobian.topRows<3>();
+  const auto angular = tcp_jacobian.bottomRows<3>();
+  // eps = vec(q_e), q_e of R_e = R_d^T R; d eps/dt = 1/2 (w I - [v]x) R_d^T (omega - omega_d).
+  const Matrix3 eps_rate = 0.5 * (error.w() * Matrix3::Identity() - skew(error.vec()));
+  Eigen::Matrix<double, 3, kDof> relative_angular = angular - rotation_rate * linear;
+
+  Vector6 rho;
+  rho.head<2>() = point.s;
+  rho(2) = point.signed_distance;
+  rho.tail<3>() = error.vec();
+  TaskJacobian jacobian;
+  jacobian.topRows<2>() = point.ds_dp * linear;
+  jacobian.row(2) = point.dd_dp.transpose() * linear;
+  jacobian.bottomRows<3>() = eps_rate * desired.transpose() * relative_angular;
+
+  if (!rho.allFinite() || !jacobian.allFinite()) return false;
+  out.rho = rho;
+  out.jacobian = jacobian;
+  out.desired_rotation = desired;
+  out.desired_rotation_rate = rotation_rate;
+  out.error = error;
+  const double cos_axis = std::clamp(-n.dot(tcp_pose.rotation.col(2)), -1.0, 1.0);
+  out.axis_misalignment_rad = std::acos(cos_axis);
+  return true;
+}
+
+}  // namespace ius::controller
