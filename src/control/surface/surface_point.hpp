@@ -2,12 +2,16 @@
 // What the RT surface query returns for one query point p (the probe TCP), all in the base frame.
 // Produced by control/surface, consumed by the controller (rho, J_rho) and the safety monitor.
 #include <Eigen/Core>
+#include <cstdint>
 
 namespace ius::surface {
 
+// Which part of the closest triangle holds the closest point (it selects the pseudo-normal).
+enum class SurfaceFeature : std::uint8_t { kFace, kEdge, kVertex };
+
 struct SurfacePoint {
   bool valid = false;
-  int triangle = -1;                                 // index of the closest triangle
+  int triangle = -1;                                      // index of the closest triangle
   Eigen::Vector3d barycentric = Eigen::Vector3d::Zero();  // of the closest point in it
   Eigen::Vector3d point = Eigen::Vector3d::Zero();        // closest point on the mesh
   // Distance from the surface, positive on the outside. The sign comes from the angle-weighted
@@ -23,9 +27,13 @@ struct SurfacePoint {
   Eigen::Vector2d s = Eigen::Vector2d::Zero();  // chart coordinates (m)
   // Exact derivatives with respect to the query point p, for J_rho:
   Eigen::Matrix<double, 2, 3> ds_dp = Eigen::Matrix<double, 2, 3>::Zero();
-  Eigen::Vector3d dd_dp = Eigen::Vector3d::Zero();          // gradient of signed_distance
-  Eigen::Matrix3d dnormal_dp = Eigen::Matrix3d::Zero();     // d normal / d p
-  Eigen::Matrix3d dtangent1_dp = Eigen::Matrix3d::Zero();   // d t1 / d p
+  Eigen::Vector3d dd_dp = Eigen::Vector3d::Zero();         // gradient of signed_distance
+  Eigen::Matrix3d dnormal_dp = Eigen::Matrix3d::Zero();    // d normal / d p
+  Eigen::Matrix3d dtangent1_dp = Eigen::Matrix3d::Zero();  // d t1 / d p
+  // Added by control/surface (additive): the closest feature of `triangle`; feature_index is
+  // the local edge k = (v_k, v_k+1) or the local vertex k, and -1 for the face.
+  SurfaceFeature feature = SurfaceFeature::kFace;
+  int feature_index = -1;
 };
 
 }  // namespace ius::surface

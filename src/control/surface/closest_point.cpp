@@ -1,0 +1,238 @@
+#include "control/surface/closest_point.hpp"
+
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/math/bv/OBBRSS.h>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace ius::surface {
+
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+
+// Lower bound of the squared distance from p to anything inside the node's volume: the larger
+// of the exact point-to-OBB and point-to-RSS distances (both volumes contain the triangles).
+inline double boundSquared(const fcl::OBBRSS<double>& bv, const Vec3& p, double best) {
+  const Vec3 local_obb = bv.obb.axis.transpose() * (p - bv.obb.To);
+  const Vec3 excess = (local_obb.cwiseAbs() - bv.obb.extent).cwiseMax(0.0);
+  const double obb_squared = excess.squaredNorm();
+  if (obb_squared >= best) return obb_squared;  // already pruned; skip the RSS test
+  const Vec3 local = bv.rss.axis.transpose() * (p - bv.rss.To);
+  const double dx = local.x() - std::clamp(local.x(), 0.0, bv.rss.l[0]);
+  const double dy = local.y() - std::clamp(local.y(), 0.0, bv.rss.l[1]);
+  const double to_rectangle = std::sqrt(dx * dx + dy * dy + local.z() * local.z());
+  const double rss = to_rectangle - bv.rss.r;
+  return std::max(obb_squared, rss > 0.0 ? rss * rss : 0.0);
+}
+
+inline const Vec3& corner(const SurfaceModel& model, int t, int k) {
+  return model.mesh
+      .vertices[static_cast<std::size_t>(model.mesh.triangles[static_cast<std::size_t>(t)][k])];
+}
+
+}  // namespace
+
+TriangleClosestPoint closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b,
+                                            const Vec3& c) noexcept {
+  const Vec3 ab = b - a;
+  const Vec3 ac = c - a;
+  const Vec3 ap = p - a;
+  const double d1 = ab.dot(ap);
+  const double d2 = ac.dot(ap);
+  if (d1 <= 0.0 && d2 <= 0.0) return {a, Vec3(1, 0, 0), SurfaceFeature::kVertex, 0};
+  const Vec3 bp = p - b;
+  const double d3 = ab.dot(bp);
+  const double d4 = ac.dot(bp);
+  if (d3 >= 0.0 && d4 <= d3) return {b, Vec3(0, 1, 0), SurfaceFeature::kVertex, 1};
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) {
+    const double v = d1 / (d1 - d3);
+    return {a + v * ab, Vec3(1 - v, v, 0), SurfaceFeature::kEdge, 0};
+  }
+  const Vec3 cp = p - c;
+  const double d5 = ab.dot(cp);
+  const double d6 = ac.dot(cp);
+  if (d6 >= 0.0 && d5 <= d6) return {c, Vec3(0, 0, 1), SurfaceFeature::kVertex, 2};
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) {
+    const double w = d2 / (d2 - d6);
+    return {a + w * ac, Vec3(1 - w, 0, w), SurfaceFeature::kEdge, 2};
+  }
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0) {
+    const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    return {b + w * (c - b), Vec3(0, 1 - w, w), SurfaceFeature::kEdge, 1};
+  }
+  const double denominator = 1.0 / (va + vb + vc);
+  const double v = vb * denominator;
+  const double w = vc * denominator;
+  return {a + v * ab + w * ac, Vec3(1 - v - w, v, w), SurfaceFeature::kFace, -1};
+}
+
+bool closestPoint(const SurfaceModel& model, QueryScratch& scratch, const Vec3& p,
+                  SurfacePoint& out) noexcept {
+  out.valid = false;
+  scratch.nodes_visited = 0;
+  scratch.triangles_tested = 0;
+  if (!p.allFinite()) return false;
+  const SurfaceBvh& bvh = *model.bvh;
+
+  double best = std::numeric_limits<double>::infinity();
+  int best_triangle = -1;
+  TriangleClosestPoint best_hit{};
+  if (scratch.model_id == model.id && scratch.last_triangle >= 0) {
+    best_triangle = scratch.last_triangle;
+    best_hit =
+        closestPointOnTriangle(p, corner(model, best_triangle, 0), corner(model, best_triangle, 1),
+                               corner(model, best_triangle, 2));
+    best = (p - best_hit.point).squaredNorm();
+    ++scratch.triangles_tested;
+  }
+
+  int top = 0;
+  scratch.stack[0] = {0, boundSquared(bvh.getBV(0).bv, p, best)};
+  ++top;
+  while (top > 0) {
+    const QueryScratch::Entry entry = scratch.stack[static_cast<std::size_t>(--top)];
+    if (entry.bound_squared >= best) continue;
+    const auto& node = bvh.getBV(entry.node);
+    ++scratch.nodes_visited;
+    if (node.isLeaf()) {
+      const int t = node.primitiveId();
+      if (t == best_triangle) continue;
+      const TriangleClosestPoint hit =
+          closestPointOnTriangle(p, corner(model, t, 0), corner(model, t, 1), corner(model, t, 2));
+      ++scratch.triangles_tested;
+      const double distance_squared = (p - hit.point).squaredNorm();
+      if (distance_squared < best) {
+        best = distance_squared;
+        best_triangle = t;
+        best_hit = hit;
+      }
+      continue;
+    }
+    const int left = node.leftChild();
+    const int right = node.rightChild();
+    const double left_bound = boundSquared(bvh.getBV(left).bv, p, best);
+    const double right_bound = boundSquared(bvh.getBV(right).bv, p, best);
+    // Push the farther child first so the nearer one is explored first. The stack never holds
+    // more than depth + 1 entries (each pop pushes at most two, one per level stays pending).
+    const bool left_first = left_bound <= right_bound;
+    const int near_node = left_first ? left : right;
+    const int far_node = left_first ? right : left;
+    const double near_bound = left_first ? left_bound : right_bound;
+    const double far_bound = left_first ? right_bound : left_bound;
+    if (far_bound < best) scratch.stack[static_cast<std::size_t>(top++)] = {far_node, far_bound};
+    if (near_bound < best) {
+      scratch.stack[static_cast<std::size_t>(top++)] = {near_node, near_bound};
+    }
+  }
+  scratch.model_id = model.id;
+  scratch.last_triangle = best_triangle;
+
+  // Closest feature, sign, distance.
+  const int t = best_triangle;
+  const Eigen::Vector3i& tri = model.mesh.triangles[static_cast<std::size_t>(t)];
+  const Vec3 diff = p - best_hit.point;
+  const double distance = diff.norm();
+  Vec3 pseudo_normal;
+  Eigen::Matrix3d bary_gradient;  // row k: d barycentric_k / d p
+  switch (best_hit.feature) {
+    case SurfaceFeature::kFace: {
+      pseudo_normal = model.face_normals[static_cast<std::size_t>(t)];
+      const Vec3 v[3] = {corner(model, t, 0), corner(model, t, 1), corner(model, t, 2)};
+      const Vec3 n2a = (v[1] - v[0]).cross(v[2] - v[0]);  // normal * twice the area
+      const double inv = 1.0 / n2a.squaredNorm();
+      // grad lambda_k = n x (v_k+2 - v_k+1) / (2A), written with the unnormalised normal.
+      for (int k = 0; k < 3; ++k) {
+        bary_gradient.row(k) = (n2a.cross(v[(k + 2) % 3] - v[(k + 1) % 3]) * inv).transpose();
+      }
+      break;
+    }
+    case SurfaceFeature::kEdge: {
+      const int k = best_hit.feature_index;
+      pseudo_normal = model.edge_normals[static_cast<std::size_t>(
+          model.triangle_edges[static_cast<std::size_t>(t)][k])];
+      const Vec3 e = corner(model, t, (k + 1) % 3) - corner(model, t, k);
+      const Vec3 g = e / e.squaredNorm();
+      bary_gradient.setZero();
+      bary_gradient.row(k) = -g.transpose();
+      bary_gradient.row((k + 1) % 3) = g.transpose();
+      break;
+    }
+    case SurfaceFeature::kVertex:
+    default:
+      pseudo_normal = model.vertex_normals[static_cast<std::size_t>(tri[best_hit.feature_index])];
+      bary_gradient.setZero();
+      break;
+  }
+  const double sign = pseudo_normal.dot(diff) >= 0.0 ? 1.0 : -1.0;
+  out.triangle = t;
+  out.barycentric = best_hit.barycentric;
+  out.point = best_hit.point;
+  out.feature = best_hit.feature;
+  out.feature_index = best_hit.feature_index;
+  if (best_hit.feature == SurfaceFeature::kFace) {
+    out.signed_distance = pseudo_normal.dot(diff);  // = sign * distance, smooth across the face
+    out.dd_dp = pseudo_normal;
+  } else {
+    out.signed_distance = sign * distance;
+    out.dd_dp = distance > 1e-12 ? Vec3(sign * diff / distance) : pseudo_normal;
+  }
+
+  // Smooth normal, chart coordinates and chart direction: barycentric interpolation.
+  const Eigen::Vector3d& lambda = best_hit.barycentric;
+  Vec3 m = Vec3::Zero();
+  Vec3 u = Vec3::Zero();
+  Eigen::Vector2d s = Eigen::Vector2d::Zero();
+  Eigen::Matrix3d dm = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d du = Eigen::Matrix3d::Zero();
+  Eigen::Matrix<double, 2, 3> ds = Eigen::Matrix<double, 2, 3>::Zero();
+  for (int k = 0; k < 3; ++k) {
+    const std::size_t vk = static_cast<std::size_t>(tri[k]);
+    const Vec3& nk = model.vertex_normals[vk];
+    const Vec3& ck = model.chart.direction1[vk];
+    const Eigen::Vector2d& sk = model.chart.s[vk];
+    m += lambda[k] * nk;
+    u += lambda[k] * ck;
+    s += lambda[k] * sk;
+    dm.noalias() += nk * bary_gradient.row(k);
+    du.noalias() += ck * bary_gradient.row(k);
+    ds.noalias() += sk * bary_gradient.row(k);
+  }
+  const double m_norm = m.norm();
+  const Vec3 normal = m / m_norm;
+  const Eigen::Matrix3d normal_projector =
+      Eigen::Matrix3d::Identity() - normal * normal.transpose();
+  const Eigen::Matrix3d dnormal = normal_projector * dm / m_norm;
+  out.normal = normal;
+  out.dnormal_dp = dnormal;
+  out.s = s;
+  out.ds_dp = ds;
+
+  // t1: the chart direction projected on the tangent plane, normalised.
+  const double nu = normal.dot(u);
+  const Vec3 w = u - normal * nu;
+  const double w_norm = w.norm();
+  Vec3 t1;
+  if (w_norm > 1e-9) {
+    // dw = du - dN (N.u) - N (u^T dN + N^T du)
+    const Eigen::Matrix3d dw =
+        du - dnormal * nu - normal * (u.transpose() * dnormal + normal.transpose() * du);
+    t1 = w / w_norm;
+    out.dtangent1_dp = (Eigen::Matrix3d::Identity() - t1 * t1.transpose()) * dw / w_norm;
+  } else {
+    t1 = normal.unitOrthogonal();  // chart direction along the normal: no tangent information
+    out.dtangent1_dp.setZero();
+  }
+  out.frame.col(0) = t1;
+  out.frame.col(1) = normal.cross(t1);
+  out.frame.col(2) = normal;
+  out.valid = true;
+  return true;
+}
+
+}  // namespace ius::surface

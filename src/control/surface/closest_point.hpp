@@ -1,0 +1,51 @@
+#pragma once
+// RT closest-point query of the probe TCP on a SurfaceModel: traverses the model's FCL
+// BVHModel<OBBRSS> with a fixed-size stack, nearer child first, pruning with exact point-to-OBB
+// and point-to-RSS distance lower bounds, and starts from the last query's triangle as the
+// initial upper bound (warm start). Exact point-triangle closest point (Ericson, Real-Time
+// Collision Detection 5.1.5) with face/edge/vertex detection; the sign of d comes from that
+// feature's angle-weighted pseudo-normal. Fills SurfacePoint (surface_point.hpp) including the
+// exact derivatives with respect to p. No allocation, no exceptions, no locks.
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+
+#include "control/surface/surface_model.hpp"
+#include "control/surface/surface_point.hpp"
+
+namespace ius::surface {
+
+// Per-caller mutable state of the query (one per RT thread / per probe). Preallocated, fixed
+// size: the traversal stack holds at most depth + 1 entries, and buildSurfaceModel() rejects
+// trees deeper than kStackCapacity - 2.
+struct QueryScratch {
+  static constexpr int kStackCapacity = 128;
+  struct Entry {
+    int node;
+    double bound_squared;
+  };
+  std::array<Entry, kStackCapacity> stack{};
+  int last_triangle = -1;      // warm start, valid for model_id only
+  std::uint64_t model_id = 0;  // the model last_triangle belongs to
+  int nodes_visited = 0;       // statistics of the last query
+  int triangles_tested = 0;
+};
+
+// Closest point of p on the model's mesh. Returns false (out.valid = false) only if p is not
+// finite. noexcept, allocation-free.
+bool closestPoint(const SurfaceModel& model, QueryScratch& scratch, const Eigen::Vector3d& p,
+                  SurfacePoint& out) noexcept;
+
+// Exact closest point of p on triangle (a, b, c) with its barycentrics and feature; shared with
+// tests and tools. feature_index as in SurfacePoint.
+struct TriangleClosestPoint {
+  Eigen::Vector3d point;
+  Eigen::Vector3d barycentric;
+  SurfaceFeature feature;
+  int feature_index;
+};
+TriangleClosestPoint closestPointOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                                            const Eigen::Vector3d& b,
+                                            const Eigen::Vector3d& c) noexcept;
+
+}  // namespace ius::surface

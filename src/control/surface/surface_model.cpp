@@ -1,0 +1,154 @@
+#include "control/surface/surface_model.hpp"
+
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/math/bv/OBBRSS.h>
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <exception>
+
+#include "control/surface/closest_point.hpp"
+
+namespace ius::surface {
+
+namespace {
+
+std::atomic<std::uint64_t> g_next_model_id{1};
+
+double cornerAngle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
+int treeDepth(const SurfaceBvh& bvh) {
+  // Iterative, with the depth carried along: the tree may be deep for degenerate input.
+  std::vector<std::pair<int, int>> pending{{0, 0}};
+  int depth = 0;
+  while (!pending.empty()) {
+    const auto [node, level] = pending.back();
+    pending.pop_back();
+    depth = std::max(depth, level);
+    const auto& bv = bvh.getBV(node);
+    if (!bv.isLeaf()) {
+      pending.emplace_back(bv.leftChild(), level + 1);
+      pending.emplace_back(bv.rightChild(), level + 1);
+    }
+  }
+  return depth;
+}
+
+}  // namespace
+
+SurfaceBuildResult buildSurfaceModel(geometry::TriangleMesh mesh,
+                                     const SurfaceBuildParams& params) {
+  SurfaceBuildResult result;
+  if (auto error = geometry::validateMesh(mesh, params.limits)) {
+    result.error = "mesh: " + *error;
+    return result;
+  }
+  try {
+    auto model = std::make_shared<SurfaceModel>();
+    model->id = g_next_model_id.fetch_add(1);
+    const std::size_t n = mesh.vertices.size();
+    const std::size_t m = mesh.triangles.size();
+
+    // Face normals and angle-weighted vertex normals.
+    model->face_normals.resize(m);
+    model->vertex_normals.assign(n, Eigen::Vector3d::Zero());
+    double edge_length_sum = 0.0;
+    for (std::size_t t = 0; t < m; ++t) {
+      const Eigen::Vector3i& tri = mesh.triangles[t];
+      const Eigen::Vector3d p[3] = {mesh.vertices[static_cast<std::size_t>(tri[0])],
+                                    mesh.vertices[static_cast<std::size_t>(tri[1])],
+                                    mesh.vertices[static_cast<std::size_t>(tri[2])]};
+      const Eigen::Vector3d normal = (p[1] - p[0]).cross(p[2] - p[0]).normalized();
+      model->face_normals[t] = normal;
+      for (int k = 0; k < 3; ++k) {
+        const double angle = cornerAngle(p[(k + 1) % 3] - p[k], p[(k + 2) % 3] - p[k]);
+        model->vertex_normals[static_cast<std::size_t>(tri[k])] += angle * normal;
+        edge_length_sum += (p[(k + 1) % 3] - p[k]).norm();
+      }
+    }
+    model->mean_edge_length = edge_length_sum / static_cast<double>(3 * m);
+    for (std::size_t i = 0; i < n; ++i) {
+      Eigen::Vector3d& normal = model->vertex_normals[i];
+      if (normal.norm() < 1e-12) {
+        result.error = "mesh: vertices[" + std::to_string(i) +
+                       "] is used by no triangle or its normals cancel";
+        return result;
+      }
+      normal.normalize();
+    }
+
+    // Undirected edges by sorting (key, triangle, slot): linear memory, no hashing.
+    struct HalfEdge {
+      std::uint64_t key;
+      std::uint32_t triangle;
+      std::uint32_t slot;
+    };
+    std::vector<HalfEdge> half_edges;
+    half_edges.reserve(3 * m);
+    for (std::size_t t = 0; t < m; ++t) {
+      for (int k = 0; k < 3; ++k) {
+        const auto a = static_cast<std::uint64_t>(mesh.triangles[t][k]);
+        const auto b = static_cast<std::uint64_t>(mesh.triangles[t][(k + 1) % 3]);
+        half_edges.push_back({(std::min(a, b) << 32) | std::max(a, b),
+                              static_cast<std::uint32_t>(t), static_cast<std::uint32_t>(k)});
+      }
+    }
+    std::sort(half_edges.begin(), half_edges.end(),
+              [](const HalfEdge& x, const HalfEdge& y) { return x.key < y.key; });
+    model->triangle_edges.assign(m, Eigen::Vector3i::Constant(-1));
+    for (std::size_t i = 0; i < half_edges.size();) {
+      std::size_t j = i;
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      const int edge = static_cast<int>(model->edge_normals.size());
+      while (j < half_edges.size() && half_edges[j].key == half_edges[i].key) {
+        sum += model->face_normals[half_edges[j].triangle];
+        model->triangle_edges[half_edges[j].triangle][static_cast<int>(half_edges[j].slot)] = edge;
+        ++j;
+      }
+      // Opposite faces folded onto each other cancel; fall back to the first face's normal.
+      model->edge_normals.push_back(sum.norm() > 1e-12
+                                        ? Eigen::Vector3d(sum.normalized())
+                                        : model->face_normals[half_edges[i].triangle]);
+      i = j;
+    }
+
+    // Chart.
+    if (auto error = buildChart(mesh, params.chart, model->chart)) {
+      result.error = "chart: " + *error;
+      return result;
+    }
+
+    // FCL bounding-volume hierarchy.
+    auto bvh = std::make_shared<SurfaceBvh>();
+    std::vector<fcl::Triangle> triangles;
+    triangles.reserve(m);
+    for (const auto& tri : mesh.triangles) {
+      triangles.emplace_back(static_cast<std::size_t>(tri[0]), static_cast<std::size_t>(tri[1]),
+                             static_cast<std::size_t>(tri[2]));
+    }
+    if (bvh->beginModel(static_cast<int>(m), static_cast<int>(n)) != fcl::BVH_OK ||
+        bvh->addSubModel(mesh.vertices, triangles) != fcl::BVH_OK ||
+        bvh->endModel() != fcl::BVH_OK) {
+      result.error = "bvh: FCL could not build the BVHModel";
+      return result;
+    }
+    model->bvh_depth = treeDepth(*bvh);
+    if (model->bvh_depth + 2 > QueryScratch::kStackCapacity) {
+      result.error = "bvh: tree depth " + std::to_string(model->bvh_depth) +
+                     " exceeds the query stack capacity " +
+                     std::to_string(QueryScratch::kStackCapacity);
+      return result;
+    }
+    model->bvh = std::move(bvh);
+    model->mesh = std::move(mesh);
+    result.model = std::move(model);
+  } catch (const std::exception& error) {
+    result.error =
+        std::string("out of resources while building the surface model: ") + error.what();
+  }
+  return result;
+}
+
+}  // namespace ius::surface

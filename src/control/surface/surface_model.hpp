@@ -1,0 +1,60 @@
+#pragma once
+// SurfaceModel: everything the RT closest-point query needs about one mesh, built once off the
+// RT path and immutable afterwards (share it as std::shared_ptr<const SurfaceModel>):
+//   - the validated mesh (base frame, metres, triangles counter-clockwise from outside);
+//   - normals: per-face unit normals; per-vertex angle-weighted normals (Baerentzen & Aanaes),
+//     which are both the vertex pseudo-normals (sign of d) and the vertex normals that the query
+//     interpolates for the smooth normal; per-edge pseudo-normals (sum of adjacent face normals);
+//   - the chart: per-vertex (s1, s2) and unit chart directions (see surface_chart.hpp);
+//   - FCL's BVHModel<OBBRSS> over the triangles, which the RT query traverses itself.
+// buildSurfaceModel() validates and returns either the model or a message naming the bad field.
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "control/surface/surface_chart.hpp"
+#include "geometry/triangle_mesh.hpp"
+
+namespace fcl {
+template <typename S>
+class OBBRSS;
+template <typename BV>
+class BVHModel;
+}  // namespace fcl
+
+namespace ius::surface {
+
+using SurfaceBvh = fcl::BVHModel<fcl::OBBRSS<double>>;
+
+struct SurfaceModel {
+  std::uint64_t id = 0;  // unique per build; query scratch uses it to drop a stale warm start
+  geometry::TriangleMesh mesh;
+  std::vector<Eigen::Vector3d> face_normals;    // unit, per triangle
+  std::vector<Eigen::Vector3d> vertex_normals;  // unit, angle-weighted, per vertex
+  std::vector<Eigen::Vector3d> edge_normals;    // unit pseudo-normal, per undirected edge
+  // Per triangle, the edge index of its local edges (v0 v1), (v1 v2), (v2 v0).
+  std::vector<Eigen::Vector3i> triangle_edges;
+  SurfaceChart chart;
+  std::shared_ptr<const SurfaceBvh> bvh;  // model frame = base frame; leaves hold one triangle
+  int bvh_depth = 0;                      // levels below the root (a lone root has depth 0)
+  double mean_edge_length = 0.0;          // m
+};
+
+struct SurfaceBuildParams {
+  geometry::MeshLimits limits{};
+  ChartParams chart{};
+};
+
+struct SurfaceBuildResult {
+  std::shared_ptr<const SurfaceModel> model;  // null on failure
+  std::string error;                          // empty on success
+  bool ok() const { return model != nullptr; }
+};
+
+// Off the RT path (allocates; ~0.5 s for 100k triangles). Never throws for bad input.
+SurfaceBuildResult buildSurfaceModel(geometry::TriangleMesh mesh,
+                                     const SurfaceBuildParams& params = {});
+
+}  // namespace ius::surface
