@@ -1,2 +1,3 @@
 ius_add_test(test_perception_scene SOURCES test_scene_render.cpp LIBS ius_perception)
 ius_add_test(test_perception_localise SOURCES test_localise.cpp LIBS ius_perception)
+ius_add_test(test_perception_fusion SOURCES test_fusion.cpp LIBS ius_perception)

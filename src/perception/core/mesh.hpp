@@ -1,15 +1,10 @@
 #pragma once
-// The triangle mesh perception produces and consumes (vertices in metres, counter-clockwise
+// Perception produces and consumes the project's shared triangle mesh (metres, counter-clockwise
 // triangles seen from outside).
-#include <vector>
-
-#include <Eigen/Geometry>
+#include "geometry/triangle_mesh.hpp"
 
 namespace ius::perception {
 
-struct Mesh {
-  std::vector<Eigen::Vector3d> vertices;
-  std::vector<Eigen::Vector3i> triangles;
-};
+using Mesh = geometry::TriangleMesh;
 
 }  // namespace ius::perception

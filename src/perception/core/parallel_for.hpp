@@ -26,3 +26,27 @@ void parallelFor(int count, int threads, const Body& body) {
 }
 
 }  // namespace ius::perception
+
+#include <atomic>
+
+namespace ius::perception {
+
+// Like parallelFor, but threads take `grain`-sized chunks from a shared counter (uneven work).
+template <typename Body>
+void parallelForDynamic(int count, int threads, int grain, const Body& body) {
+  std::atomic<int> next{0};
+  auto worker = [&] {
+    for (;;) {
+      const int begin = next.fetch_add(grain);
+      if (begin >= count) return;
+      body(begin, std::min(count, begin + grain));
+    }
+  };
+  threads = std::max(1, threads);
+  std::vector<std::thread> workers;
+  for (int t = 1; t < threads; ++t) workers.emplace_back(worker);
+  worker();
+  for (auto& w : workers) w.join();
+}
+
+}  // namespace ius::perception

@@ -1,0 +1,157 @@
+// Perception figures on the sim work cell: plane localisation over 20 seeds, and TSDF fusion of
+// the same 60 rendered frames by our volume and by Open3D 0.16's UniformTSDFVolume (same ROI,
+// voxel, truncation and frames), each mesh cleaned the same way and compared to ground truth.
+#include <chrono>
+#include <cmath>
+
+#include <open3d/camera/PinholeCameraIntrinsic.h>
+#include <open3d/geometry/Image.h>
+#include <open3d/geometry/RGBDImage.h>
+#include <open3d/geometry/TriangleMesh.h>
+#include <open3d/pipelines/integration/UniformTSDFVolume.h>
+
+#include "bench/bench_registry.hpp"
+#include "perception/core/camera_intrinsics.hpp"
+#include "perception/fusion/fusion_roi.hpp"
+#include "perception/fusion/marching_tetrahedra.hpp"
+#include "perception/fusion/mesh_cleaning.hpp"
+#include "perception/fusion/mesh_error.hpp"
+#include "perception/fusion/tsdf_volume.hpp"
+#include "perception/localise/marker_plane.hpp"
+#include "perception/scene/rgbd_renderer.hpp"
+#include "perception/scene/sim_work_cell.hpp"
+
+namespace {
+
+using namespace ius::perception;
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+Eigen::Isometry3d lookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
+                         const Eigen::Vector3d& up_hint) {
+  const Eigen::Vector3d z = (target - eye).normalized();
+  const Eigen::Vector3d x = z.cross(up_hint).normalized();
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() << x, z.cross(x), z;
+  pose.translation() = eye;
+  return pose;
+}
+
+std::shared_ptr<open3d::geometry::RGBDImage> toOpen3d(const RgbdFrame& frame) {
+  open3d::geometry::Image color, depth;
+  color.Prepare(frame.color.cols, frame.color.rows, 3, 1);
+  depth.Prepare(frame.depth.cols, frame.depth.rows, 1, 2);
+  cv::Mat rgb;
+  cv::cvtColor(frame.color, rgb, cv::COLOR_BGR2RGB);
+  std::memcpy(color.data_.data(), rgb.data, color.data_.size());
+  std::memcpy(depth.data_.data(), frame.depth.data, depth.data_.size());
+  return open3d::geometry::RGBDImage::CreateFromColorAndDepth(color, depth,
+                                                              1.0 / frame.depth_unit_m, 3.0, false);
+}
+
+}  // namespace
+
+IUS_BENCH(perception_localise_and_fuse) {
+  const auto& board = context.board;
+  const CameraIntrinsics k = intrinsicsFromBoard(*board.camera);
+  const SimScene scene(simWorkCell(board));
+  const RgbdRenderer renderer(scene, k, noiseFromBoard(*board.camera));
+  const Eigen::Vector3d centre_true = scene.markerCentre();
+  const Eigen::Vector3d normal_true = scene.config().table_normal;
+
+  // 1. Localisation from a view above the phantom, 20 seeds (pose jitter and noise).
+  const MarkerPlaneLocaliser localiser(k, markerOptionsFromBoard(*board.markers));
+  double worst_centre = 0.0, worst_normal = 0.0;
+  PlaneEstimate plane;
+  for (int seed = 0; seed < 20; ++seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(-0.04, 0.04);
+    const Eigen::Vector3d eye =
+        centre_true + Eigen::Vector3d(-0.12 + u(rng), u(rng), 0.42 + u(rng));
+    const Eigen::Isometry3d pose = lookAt(eye, centre_true, Eigen::Vector3d::UnitY());
+    const RenderedFrame r = renderer.render(pose, 1000 + seed);
+    RgbdFrame f{r.color, r.depth, board.camera->depth_unit_m, 0.0, pose};
+    const PlaneEstimate est = localiser.localise(f);
+    worst_centre = std::max(worst_centre, (est.centre - centre_true).norm());
+    worst_normal = std::max(worst_normal, std::acos(std::min(1.0, est.normal.dot(normal_true))));
+    if (seed == 0) plane = est;
+  }
+  ius::bench::report("plane_centre_error_mm", worst_centre * 1e3, "mm");
+  ius::bench::report("plane_normal_error_deg", worst_normal * 180.0 / M_PI, "deg");
+
+  // 2. 60 frames orbiting the normal at 45 deg and 0.30 m, rendered once.
+  const int kFrames = 60;
+  std::vector<RgbdFrame> frames;
+  const auto render_start = Clock::now();
+  const Eigen::Vector3d e1 = plane.normal.unitOrthogonal(), e2 = plane.normal.cross(e1);
+  for (int i = 0; i < kFrames; ++i) {
+    const double phi = 2.0 * M_PI * i / kFrames;
+    const Eigen::Vector3d dir = std::cos(M_PI / 4) * plane.normal +
+                                std::sin(M_PI / 4) * (std::cos(phi) * e1 + std::sin(phi) * e2);
+    const Eigen::Isometry3d pose = lookAt(plane.centre + 0.30 * dir, plane.centre, plane.normal);
+    const RenderedFrame r = renderer.render(pose, 5000 + i);
+    frames.push_back({r.color, r.depth, board.camera->depth_unit_m, i / 30.0, pose});
+  }
+  ius::bench::report("sim_render_ms_per_frame", msSince(render_start) / kFrames, "ms");
+
+  // ROI: the marker quad shrunk to the markers' inner edges, made a cube for Open3D's volume.
+  std::vector<Eigen::Vector3d> corners;
+  for (const auto& m : plane.markers)
+    corners.insert(corners.end(), m.corners.begin(), m.corners.end());
+  RoiBounds bounds;
+  bounds.margin_m = -board.markers->size_m;
+  TsdfRoi roi = roiFromMarkerQuad(corners, plane.centre, plane.normal, bounds);
+  const double length = roi.size_m.head<2>().maxCoeff();
+  roi.size_m = Eigen::Vector3d::Constant(length);
+  TsdfOptions options;
+  const int resolution = static_cast<int>(std::ceil(length / options.voxel_m));
+  roi.size_m = Eigen::Vector3d::Constant(resolution * options.voxel_m);
+
+  CleaningOptions cleaning;
+  cleaning.plane_point = plane.centre;
+  cleaning.plane_normal = plane.normal;
+  const auto region = [&](const Eigen::Vector3d& p) {
+    return (p - centre_true).dot(normal_true) > 0.003;
+  };
+
+  TsdfVolume ours(roi, options);
+  const auto ours_start = Clock::now();
+  for (const auto& f : frames) ours.integrate(f, k);
+  const double ours_ms = msSince(ours_start) / kFrames;
+  const Mesh ours_mesh = cleanPhantomMesh(extractSurface(ours), cleaning);
+  const MeshErrorReport ours_error = meshError(ours_mesh, scene.config().phantom, region);
+
+  open3d::pipelines::integration::UniformTSDFVolume o3d(
+      resolution * options.voxel_m, resolution, options.truncation_m,
+      open3d::pipelines::integration::TSDFVolumeColorType::NoColor);
+  const open3d::camera::PinholeCameraIntrinsic o3d_k(k.width, k.height, k.fx, k.fy, k.cx, k.cy);
+  std::vector<std::shared_ptr<open3d::geometry::RGBDImage>> o3d_frames;
+  for (const auto& f : frames) o3d_frames.push_back(toOpen3d(f));
+  const auto o3d_start = Clock::now();
+  for (size_t i = 0; i < frames.size(); ++i) {
+    // Open3D's extrinsic maps its world (our grid frame) to the camera.
+    const Eigen::Matrix4d extrinsic =
+        (frames[i].base_T_camera.inverse() * roi.base_T_grid).matrix();
+    o3d.Integrate(*o3d_frames[i], o3d_k, extrinsic);
+  }
+  const double o3d_ms = msSince(o3d_start) / kFrames;
+  const auto o3d_raw = o3d.ExtractTriangleMesh();
+  Mesh o3d_mesh;
+  for (const auto& v : o3d_raw->vertices_) o3d_mesh.vertices.push_back(roi.base_T_grid * v);
+  for (const auto& t : o3d_raw->triangles_) o3d_mesh.triangles.push_back(t);
+  o3d_mesh = cleanPhantomMesh(o3d_mesh, cleaning);
+  const MeshErrorReport o3d_error = meshError(o3d_mesh, scene.config().phantom, region);
+
+  ius::bench::report("tsdf_integrate_ms_per_frame", ours_ms, "ms");
+  ius::bench::report("open3d_uniform_tsdf_ms_per_frame", o3d_ms, "ms");
+  ius::bench::report("tsdf_vs_open3d_speedup", o3d_ms / ours_ms, "x");
+  ius::bench::report("mesh_rms_error_mm", ours_error.rms_m * 1e3, "mm");
+  ius::bench::report("mesh_p95_error_mm", ours_error.p95_m * 1e3, "mm");
+  ius::bench::report("mesh_gt_coverage_2mm", ours_error.coverage * 100.0, "%");
+  ius::bench::report("mesh_triangles", double(ours_mesh.triangles.size()), "count");
+  ius::bench::report("open3d_mesh_rms_error_mm", o3d_error.rms_m * 1e3, "mm");
+  ius::bench::report("open3d_mesh_gt_coverage_2mm", o3d_error.coverage * 100.0, "%");
+}
