@@ -61,26 +61,27 @@ limits:
   retreat_distance_m: 0.01
   stop1_duration_s: 0.3
 
-# Four classical 1 Mbit/s buses, two joints per bus (the F/T sensor shares the last one).
 buses:
-  - {name: arm_a, driver: virtual, interface: ius-arm-a, bitrate: 1000000}
-  - {name: arm_b, driver: virtual, interface: ius-arm-b, bitrate: 1000000}
-  - {name: arm_c, driver: virtual, interface: ius-arm-c, bitrate: 1000000}
-  - {name: arm_d, driver: virtual, interface: ius-arm-d, bitrate: 1000000}
+  # 1 kHz CST needs ~113 us of wire time per drive on CAN FD (1 Mbit/s arbitration, 5 Mbit/s
+  # data) against ~325 us on classical CAN: two FD buses carry the arm, the F/T sensor (classical,
+  # as the Net F/T speaks it) has its own. Worst-case loads: arm_a 52%, arm_b 40%, ft 34%.
+  - {name: arm_a, driver: virtual, interface: ius-arm-a, bitrate: 1000000, fd: true, data_bitrate: 5000000}
+  - {name: arm_b, driver: virtual, interface: ius-arm-b, bitrate: 1000000, fd: true, data_bitrate: 5000000}
+  - {name: ft, driver: virtual, interface: ius-ft, bitrate: 1000000}
 
 drives:
   - {joint: panda_joint1, bus: arm_a, node_id: 1, gear_ratio: 100, encoder_counts_per_rev: 16384, rated_torque_mnm: 870}
   - {joint: panda_joint2, bus: arm_a, node_id: 2, gear_ratio: 100, encoder_counts_per_rev: 16384, rated_torque_mnm: 870}
-  - {joint: panda_joint3, bus: arm_b, node_id: 3, gear_ratio: 100, encoder_counts_per_rev: 16384, rated_torque_mnm: 870}
-  - {joint: panda_joint4, bus: arm_b, node_id: 4, gear_ratio: 100, encoder_counts_per_rev: 16384, rated_torque_mnm: 870}
-  - {joint: panda_joint5, bus: arm_c, node_id: 5, gear_ratio: 100, encoder_counts_per_rev: 16384, rated_torque_mnm: 120}
-  - {joint: panda_joint6, bus: arm_c, node_id: 6, gear_ratio: 100, encoder_counts_per_rev: 16384, rated_torque_mnm: 120}
-  - {joint: panda_joint7, bus: arm_d, node_id: 7, gear_ratio: 100, encoder_counts_per_rev: 16384, rated_torque_mnm: 120}
+  - {joint: panda_joint3, bus: arm_a, node_id: 3, gear_ratio: 100, encoder_counts_per_rev: 16384, rated_torque_mnm: 870}
+  - {joint: panda_joint4, bus: arm_a, node_id: 4, gear_ratio: 100, encoder_counts_per_rev: 16384, rated_torque_mnm: 870}
+  - {joint: panda_joint5, bus: arm_b, node_id: 5, gear_ratio: 100, encoder_counts_per_rev: 16384, rated_torque_mnm: 120}
+  - {joint: panda_joint6, bus: arm_b, node_id: 6, gear_ratio: 100, encoder_counts_per_rev: 16384, rated_torque_mnm: 120}
+  - {joint: panda_joint7, bus: arm_b, node_id: 7, gear_ratio: 100, encoder_counts_per_rev: 16384, rated_torque_mnm: 120}
 
 sensors:
   ft:
     model: ati_netft_can
-    bus: arm_d
+    bus: ft
     base_id: 0x020            # replies on 0x025 and 0x026: clear of every CANopen service
     counts_per_force: 200     # Mini45: 145 N range in int16 counts
     counts_per_torque: 4000

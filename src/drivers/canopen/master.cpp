@@ -153,10 +153,16 @@ bool Master::stepStartup(int i, std::int64_t now) {
       const std::uint8_t nmt[2] = {static_cast<std::uint8_t>(NmtCommand::kResetCommunication), id};
       node.booted = false;
       send(can::makeFrame(kNmtId, nmt));
+      node.nmt_sent_ns = now;
       enter(Phase::kWaitBoot);
       return true;
     }
     case Phase::kWaitBoot:
+      if (!node.booted && now - node.nmt_sent_ns >= config_.nmt_retry_ns) {
+        const std::uint8_t nmt[2] = {static_cast<std::uint8_t>(NmtCommand::kResetCommunication), id};
+        send(can::makeFrame(kNmtId, nmt));
+        node.nmt_sent_ns = now;
+      }
       if (node.booted) {
         node.write_index = 0;
         node.sdo_sent = false;
@@ -182,12 +188,18 @@ bool Master::stepStartup(int i, std::int64_t now) {
              node.sdo.abortCode(), abortCodeText(node.sdo.abortCode()));
         return false;
       }
+      if (s == SdoStatus::kTimedOut && node.retries < config_.sdo_retries) {
+        ++node.retries;
+        node.sdo_sent = false;  // resend the same write
+        return true;
+      }
       if (s == SdoStatus::kTimedOut) {
-        fail(i, "SDO download 0x%04X:%02X = 0x%X got no answer within %.0f ms", w.index, w.sub, w.value,
-             config_.sdo_timeout_ns / 1e6);
+        fail(i, "SDO download 0x%04X:%02X = 0x%X got no answer within %.0f ms (%d attempts)", w.index, w.sub,
+             w.value, config_.sdo_timeout_ns / 1e6, config_.sdo_retries + 1);
         return false;
       }
       node.sdo_sent = false;
+      node.retries = 0;
       if (++node.write_index >= node.writes.count) enter(config_.verify_rated_torque ? Phase::kVerifyRated : Phase::kStart);
       return true;
     }
@@ -201,6 +213,11 @@ bool Master::stepStartup(int i, std::int64_t now) {
       can::Frame abort_frame;
       if (node.sdo.takePendingAbort(abort_frame)) send(abort_frame);
       if (s == SdoStatus::kBusy) return true;
+      if (s == SdoStatus::kTimedOut && node.retries < config_.sdo_retries) {
+        ++node.retries;
+        node.sdo_sent = false;
+        return true;
+      }
       if (s != SdoStatus::kDone) {
         fail(i, "SDO upload of rated torque 0x6076 failed with 0x%08X (%s)", node.sdo.abortCode(),
              abortCodeText(node.sdo.abortCode()));
@@ -213,16 +230,23 @@ bool Master::stepStartup(int i, std::int64_t now) {
         return false;
       }
       node.sdo_sent = false;
+      node.retries = 0;
       enter(Phase::kStart);
       return true;
     }
     case Phase::kStart: {
       const std::uint8_t nmt[2] = {static_cast<std::uint8_t>(NmtCommand::kStart), id};
       send(can::makeFrame(kNmtId, nmt));
+      node.nmt_sent_ns = now;
       enter(Phase::kWaitOperational);
       return true;
     }
     case Phase::kWaitOperational:
+      if (node.nmt != NmtState::kOperational && now - node.nmt_sent_ns >= config_.nmt_retry_ns) {
+        const std::uint8_t nmt[2] = {static_cast<std::uint8_t>(NmtCommand::kStart), id};
+        send(can::makeFrame(kNmtId, nmt));
+        node.nmt_sent_ns = now;
+      }
       if (node.nmt == NmtState::kOperational) {
         node.last_heartbeat_ns = now;  // the consumer starts now
         enter(Phase::kDone);

@@ -36,8 +36,10 @@ struct MasterConfig {
   int drive_count = 0;
   bool fd = false;  // PDOs as CAN FD frames with the FD layout
   std::uint16_t heartbeat_producer_ms = 10;
-  std::int64_t heartbeat_timeout_ns = 35'000'000;  // > 3 producer periods
+  std::int64_t heartbeat_timeout_ns = 45'000'000;  // 4 producer periods lost in a row
   std::int64_t sdo_timeout_ns = 50'000'000;
+  int sdo_retries = 3;                              // resends after a timeout (writes are idempotent)
+  std::int64_t nmt_retry_ns = 100'000'000;          // NMT reset/start resent until the node answers
   std::int64_t boot_timeout_ns = 1'000'000'000;
   std::uint32_t feedback_missed_max = 20;  // consecutive cycles without TPDO1 -> kFeedbackLost
   bool verify_rated_torque = true;
@@ -138,6 +140,8 @@ class Master {
     ConfigSequence writes;
     int write_index = 0;
     bool sdo_sent = false;
+    int retries = 0;
+    std::int64_t nmt_sent_ns = 0;
     bool booted = false;
     NmtState nmt = NmtState::kUnknown;
     std::int64_t last_heartbeat_ns = 0;
