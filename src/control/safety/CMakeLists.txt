@@ -1,0 +1,1 @@
+ius_add_library(ius_safety SOURCES safety_monitor.cpp PUBLIC_LIBS ius_model ius_board Eigen3::Eigen)

@@ -1,0 +1,104 @@
+#pragma once
+// The safety monitor: runs every cycle after the controller, independently of it (its own
+// kinematics from the measured joints, its own limits from the board), and may override the
+// controller's torque. Faults latch until safetyReset(). Allocation-free after start-up.
+//
+//   safetyStep(model, data, input, output);   // output.tau goes to the drives
+#include <array>
+#include <cstdint>
+#include <stdexcept>
+
+#include "board/board.hpp"
+#include "control/model/model.hpp"
+#include "control/safety/event_log.hpp"
+#include "control/safety/safety_types.hpp"
+#include "control/surface/surface_point.hpp"
+
+namespace ius::safety {
+
+using Vector3 = Eigen::Vector3d;
+using Matrix3 = Eigen::Matrix3d;
+using JointVector = model::JointVector;
+
+struct SafetyConfigError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct SafetyModel {
+  model::Model robot;
+  model::FrameIndex tcp_frame = -1;
+  model::FrameIndex camera_frame = -1;  // also kept off the keep-out plane (-1: not checked)
+  double period_s = 0.001;
+  board::Limits limits;  // every threshold comes from the board
+  std::array<Reaction, kWatchCount> reaction{};
+  // Reflex retreat: a Cartesian spring to a point retreat_distance along the normal, holding
+  // the orientation it had when triggered, plus joint damping.
+  double retreat_stiffness = 800.0;     // N/m (board surface stiffness, largest of s1, s2, d)
+  double retreat_damping = 60.0;        // N s/m
+  double retreat_rot_stiffness = 30.0;  // Nm/rad
+  double retreat_rot_damping = 2.0;     // Nm s/rad
+  JointVector joint_damping = JointVector::Zero();  // Nm s/rad: retreat and stop-1 braking
+};
+
+// From the board and the robot model; throws SafetyConfigError naming a bad field and value.
+SafetyModel makeSafetyModel(const board::Board& board, const model::Model& robot);
+
+// The default reaction of each watch.
+std::array<Reaction, kWatchCount> defaultReactions();
+
+struct InputStamps {  // time each input was produced, in the clock of SafetyInput::time_s
+  double joints_s = 0.0;
+  double ft_s = 0.0;
+  double mesh_s = 0.0;
+  double command_s = 0.0;
+};
+
+struct SafetyInput {
+  std::int64_t cycle = 0;
+  double time_s = 0.0;
+  JointVector q = JointVector::Zero();  // measured
+  JointVector qdot = JointVector::Zero();
+  JointVector tau_command = JointVector::Zero();  // from the controller
+  bool ft_valid = false;
+  Vector3 force = Vector3::Zero();  // measured contact force on the probe, base frame, N
+  // The surface query at the TCP (nullptr or !valid when there is no mesh).
+  const surface::SurfacePoint* surface_point = nullptr;
+  bool surface_mode = false;  // the controller is in surface impedance (orientation, mesh age)
+  InputStamps stamps;
+  bool overrun = false;  // the previous cycle missed its deadline
+};
+
+struct SafetyOutput {
+  JointVector tau = JointVector::Zero();
+  bool torque_enabled = true;
+  SafetyState state = SafetyState::kNormal;
+  bool warning = false;       // a warn-level watch is active
+  bool clamped = false;       // the command was clamped this cycle
+  double normal_force = 0.0;  // |F . n| as evaluated
+};
+
+struct SafetyData {
+  model::Data robot;
+  model::Jacobian tcp_jacobian = model::Jacobian::Zero();
+  model::Transform tcp_pose;
+  SafetyState state = SafetyState::kNormal;
+  Watch cause = Watch::kReset;             // the watch that latched the current state
+  std::array<bool, kWatchCount> active{};  // for recording rising edges only
+  int consecutive_overruns = 0;
+  double stop1_start_s = 0.0;
+  Vector3 retreat_target = Vector3::Zero();
+  Matrix3 retreat_rotation = Matrix3::Identity();
+  JointVector tau_previous = JointVector::Zero();
+  bool has_previous = false;
+  EventLog log;
+};
+
+void initSafetyData(const SafetyModel& model, SafetyData& data);
+
+SafetyState safetyStep(const SafetyModel& model, SafetyData& data, const SafetyInput& input,
+                       SafetyOutput& output);
+
+// Clears the latched fault (the watches are evaluated afresh next cycle) and logs the reset.
+void safetyReset(SafetyData& data, std::int64_t cycle);
+
+}  // namespace ius::safety
