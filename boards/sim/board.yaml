@@ -100,3 +100,26 @@ sensors:
     min_range_m: 0.16
     max_range_m: 3.0
   markers: {dictionary: DICT_4X4_50, size_m: 0.04, ids: [0, 1, 2, 3]}
+
+# The simulated plant (src/sim/plant): what MuJoCo adds to the bare URDF.
+plant:
+  timestep_s: 0.0005            # two MuJoCo steps per 1 kHz control cycle
+  seed: 1
+  friction:                     # Gaz et al. 2019 identified joint friction (sigmoid model)
+    phi1: [0.54615, 0.87224, 0.64068, 1.2794, 0.83904, 0.30301, 0.56489]
+    phi2: [5.1181, 9.0657, 10.136, 5.5903, 8.3469, 17.133, 10.336]
+    phi3: [0.039533, 0.025882, -0.04607, 0.036194, 0.026226, -0.021047, 0.0035526]
+  noise:                        # 1-sigma white noise on each reading
+    joint_position_rad: 1.0e-5
+    joint_velocity_rad_s: 5.0e-4
+    force_n: 0.02               # about a third of the Mini45's 1/16 N resolution step
+    torque_nm: 2.5e-4
+  tissue:                       # 10 wt% gelatine phantom: Winkler foundation under the probe face
+    winkler_modulus_n_per_m3: 6.25e5   # x 12 mm x 40 mm face = 300 N/m at full contact
+    damping_n_s_per_m3: 6.25e3         # 3 N s/m at full contact (time constant 10 ms)
+    friction_coefficient: 0.1          # gel-lubricated
+    friction_slip_speed_m_s: 1.0e-3
+    face_length_m: 0.040               # along probe_tcp x (transducer array)
+    face_width_m: 0.012                # along probe_tcp y (elevation)
+    samples_length: 20
+    samples_width: 6

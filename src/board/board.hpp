@@ -171,6 +171,43 @@ struct Markers {
   std::vector<int> ids;
 };
 
+// The simulated plant (src/sim/plant): what MuJoCo adds to the bare URDF. Parsed from the
+// optional `plant:` section (board_plant.cpp).
+struct GazFriction {  // tau_f = phi1/(1+exp(-phi2(qdot+phi3))) - phi1/(1+exp(-phi2 phi3))
+  JointArray phi1 = JointArray::Zero();  // Nm
+  JointArray phi2 = JointArray::Zero();  // s/rad
+  JointArray phi3 = JointArray::Zero();  // rad/s
+};
+
+struct SensorNoise {  // standard deviations of white Gaussian noise on each reading
+  double joint_position_rad = 0.0;
+  double joint_velocity_rad_s = 0.0;
+  double force_n = 0.0;
+  double torque_nm = 0.0;
+};
+
+// Winkler foundation over a grid of samples on the probe face (face centre = probe_tcp origin,
+// face in the tcp x-y plane). Per sample: k * area * depth + c * area * depth_rate, normal to the
+// undeformed surface, plus regularised Coulomb friction in the tangent plane.
+struct TissueContact {
+  double winkler_modulus_n_per_m3 = 6.25e5;  // 300 N/m over a 12 x 40 mm face (10 wt% gelatine)
+  double damping_n_s_per_m3 = 6.25e3;        // 3 N s/m over the full face
+  double friction_coefficient = 0.1;         // gel-lubricated probe on gelatine
+  double friction_slip_speed_m_s = 1.0e-3;   // below this, friction grows linearly with speed
+  double face_length_m = 0.040;              // along the probe_tcp x axis
+  double face_width_m = 0.012;               // along the probe_tcp y axis
+  int samples_length = 20;
+  int samples_width = 6;
+};
+
+struct PlantConfig {
+  double timestep_s = 0.0005;  // MuJoCo step; a control period is a whole number of these
+  std::uint64_t seed = 1;      // sensor-noise seed
+  GazFriction friction;
+  SensorNoise noise;
+  TissueContact tissue;
+};
+
 struct Board {
   std::string name;
   std::filesystem::path directory;
@@ -184,6 +221,7 @@ struct Board {
   std::optional<ForceTorqueSensor> ft;
   std::optional<Camera> camera;
   std::optional<Markers> markers;
+  std::optional<PlantConfig> plant;  // simulated boards only
 
   const ToolFrame* frame(const std::string& frame_name) const;
   const Bus* bus(const std::string& bus_name) const;

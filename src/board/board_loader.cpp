@@ -93,6 +93,7 @@ Board loadBoard(const std::filesystem::path& dir_or_file) {
     }
     board.ft->on_flange = sensor_frame->on_flange;
   }
+  if (auto plant = root.find("plant")) parsePlant(*plant, board.plant.emplace());
   crossCheck(board, root);
   return board;
 }

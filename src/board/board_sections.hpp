@@ -18,5 +18,6 @@ void parseDrives(const YamlField& field, std::vector<Drive>& drives);
 ForceTorqueSensor parseForceTorque(const YamlField& field);
 Camera parseCamera(const YamlField& field);
 Markers parseMarkers(const YamlField& field);
+void parsePlant(const YamlField& field, PlantConfig& plant);  // board_plant.cpp
 
 }  // namespace ius::board
