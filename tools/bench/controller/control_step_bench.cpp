@@ -1,0 +1,105 @@
+// The full RT control step on the ~100k-triangle brain dome: FK, J, g, M (updateKinematics), the
+// surface query at the TCP, rho, J_rho and the law (controllerStep) and the safety monitor.
+// The arm sweeps over the dome a few millimetres above it, as during an approach and scan.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "bench/bench_registry.hpp"
+#include "control/controller/controller.hpp"
+#include "control/model/model_builder.hpp"
+#include "control/safety/safety_monitor.hpp"
+#include "control/surface/closest_point.hpp"
+#include "geometry/brain_dome.hpp"
+#include "support/alloc_counter.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+}  // namespace
+
+IUS_BENCH(control_step) {
+  const ius::model::Model robot = ius::model::buildModel(context.board);
+  const ius::controller::ControllerModel cm =
+      ius::controller::makeControllerModel(context.board, robot);
+  const ius::safety::SafetyModel sm = ius::safety::makeSafetyModel(context.board, robot);
+  ius::controller::ControllerData cd;
+  ius::controller::initControllerData(cm, cd);
+  ius::safety::SafetyData sd;
+  ius::safety::initSafetyData(sm, sd);
+
+  // The dome under the TCP of the posture, its top 5 mm below the probe face.
+  ius::controller::updateKinematics(cm, cd, cm.posture);
+  const Eigen::Vector3d tcp = cd.tcp_pose.translation;
+  ius::geometry::BrainDomeParams params;
+  params.rings = 129;  // ~100k triangles
+  ius::geometry::TriangleMesh mesh = ius::geometry::BrainDome(params).mesh();
+  const Eigen::Vector3d offset(tcp.x(), tcp.y(), tcp.z() - params.height - 0.005);
+  for (auto& v : mesh.vertices) v += offset;
+  const std::size_t triangles = mesh.triangles.size();
+  ius::surface::SurfaceBuildParams build;
+  build.chart.origin = offset + Eigen::Vector3d(0, 0, params.height);
+  build.chart.focus_radius = 0.05;
+  const ius::surface::SurfaceBuildResult surface = ius::surface::buildSurfaceModel(mesh, build);
+  if (!surface.ok()) {
+    std::fprintf(stderr, "# control_step: surface build failed: %s\n", surface.error.c_str());
+    return;
+  }
+  std::fprintf(stderr, "# control_step: dome with %zu triangles\n", triangles);
+  ius::surface::QueryScratch scratch;
+  ius::surface::SurfacePoint point;
+
+  ius::controller::ControllerInput input;
+  input.mode = ius::controller::ControlMode::kSurfaceImpedance;
+  ius::controller::ControllerOutput output;
+  ius::safety::SafetyInput safety_input;
+  ius::safety::SafetyOutput safety_output;
+
+  const int cycles = 40000;
+  std::vector<double> ns;
+  ns.reserve(cycles);
+  std::size_t allocations = 0;
+  for (int cycle = 0; cycle < cycles; ++cycle) {
+    // A slow sweep: +-0.1 rad on joints 1 and 3 moves the TCP across the dome's folds.
+    const double t = cycle * cm.period_s;
+    ius::model::JointVector q = cm.posture;
+    q(0) += 0.1 * std::sin(0.7 * t);
+    q(2) += 0.05 * std::sin(1.3 * t);
+    q(3) += 0.05 * std::sin(0.9 * t);
+    ius::model::JointVector qdot = ius::model::JointVector::Zero();
+    qdot(0) = 0.07 * std::cos(0.7 * t);
+
+    ius::testing::AllocationCounter counter;
+    const auto start = Clock::now();
+    ius::controller::updateKinematics(cm, cd, q);
+    ius::surface::closestPoint(*surface.model, scratch, cd.tcp_pose.translation, point);
+    input.q = q;
+    input.qdot = qdot;
+    input.surface_point = &point;
+    input.surface.position << point.s, 0.002;
+    ius::controller::controllerStep(cm, cd, input, output);
+    safety_input.cycle = cycle;
+    safety_input.time_s = t;
+    safety_input.stamps = {t, t, t, t};
+    safety_input.q = q;
+    safety_input.qdot = qdot;
+    safety_input.tau_command = output.tau;
+    safety_input.ft_valid = true;
+    safety_input.force = Eigen::Vector3d(0, 0, 0.5);
+    safety_input.surface_point = &point;
+    safety_input.surface_mode = true;
+    ius::safety::safetyStep(sm, sd, safety_input, safety_output);
+    const auto end = Clock::now();
+    allocations += counter.count();
+    ius::bench::doNotOptimize(safety_output.tau);
+    ns.push_back(static_cast<double>(
+        std::chrono::duration_cast<std::chrono::nanoseconds>(end - start).count()));
+    // The bench measures cost, not safety: keep the monitor from latching a stop.
+    if (sd.state != ius::safety::SafetyState::kNormal) ius::safety::safetyReset(sd, cycle);
+  }
+  ius::bench::report("control_step_ns_median", ius::bench::median(ns), "ns");
+  ius::bench::report("control_step_ns_p999", ius::bench::percentile(ns, 0.999), "ns");
+  ius::bench::report("control_step_allocs", static_cast<double>(allocations), "count");
+}
