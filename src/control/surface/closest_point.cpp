@@ -1,7 +1,5 @@
 #include "control/surface/closest_point.hpp"
 
-#include <fcl/geometry/bvh/BVH_model.h>
-#include <fcl/math/bv/OBBRSS.h>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -13,19 +11,11 @@ namespace {
 
 using Vec3 = Eigen::Vector3d;
 
-// Lower bound of the squared distance from p to anything inside the node's volume: the larger
-// of the exact point-to-OBB and point-to-RSS distances (both volumes contain the triangles).
-inline double boundSquared(const fcl::OBBRSS<double>& bv, const Vec3& p, double best) {
-  const Vec3 local_obb = bv.obb.axis.transpose() * (p - bv.obb.To);
-  const Vec3 excess = (local_obb.cwiseAbs() - bv.obb.extent).cwiseMax(0.0);
-  const double obb_squared = excess.squaredNorm();
-  if (obb_squared >= best) return obb_squared;  // already pruned; skip the RSS test
-  const Vec3 local = bv.rss.axis.transpose() * (p - bv.rss.To);
-  const double dx = local.x() - std::clamp(local.x(), 0.0, bv.rss.l[0]);
-  const double dy = local.y() - std::clamp(local.y(), 0.0, bv.rss.l[1]);
-  const double to_rectangle = std::sqrt(dx * dx + dy * dy + local.z() * local.z());
-  const double rss = to_rectangle - bv.rss.r;
-  return std::max(obb_squared, rss > 0.0 ? rss * rss : 0.0);
+// Lower bound of the squared distance from p to anything inside the node: the exact squared
+// distance from p to the node's oriented box (FCL's OBB, copied compactly into bvh_boxes).
+inline double boundSquared(const BvhBox& box, const Vec3& p) {
+  const Vec3 local = box.axes_transposed * (p - box.center);
+  return (local.cwiseAbs() - box.extent).cwiseMax(0.0).squaredNorm();
 }
 
 inline const Vec3& corner(const SurfaceModel& model, int t, int k) {
@@ -78,7 +68,7 @@ bool closestPoint(const SurfaceModel& model, QueryScratch& scratch, const Vec3& 
   scratch.nodes_visited = 0;
   scratch.triangles_tested = 0;
   if (!p.allFinite()) return false;
-  const SurfaceBvh& bvh = *model.bvh;
+  const BvhBox* boxes = model.bvh_boxes.data();
 
   double best = std::numeric_limits<double>::infinity();
   int best_triangle = -1;
@@ -93,15 +83,15 @@ bool closestPoint(const SurfaceModel& model, QueryScratch& scratch, const Vec3& 
   }
 
   int top = 0;
-  scratch.stack[0] = {0, boundSquared(bvh.getBV(0).bv, p, best)};
+  scratch.stack[0] = {0, boundSquared(boxes[0], p)};
   ++top;
   while (top > 0) {
     const QueryScratch::Entry entry = scratch.stack[static_cast<std::size_t>(--top)];
     if (entry.bound_squared >= best) continue;
-    const auto& node = bvh.getBV(entry.node);
+    const BvhBox& node = boxes[entry.node];
     ++scratch.nodes_visited;
-    if (node.isLeaf()) {
-      const int t = node.primitiveId();
+    if (node.triangle >= 0) {
+      const int t = node.triangle;
       if (t == best_triangle) continue;
       const TriangleClosestPoint hit =
           closestPointOnTriangle(p, corner(model, t, 0), corner(model, t, 1), corner(model, t, 2));
@@ -114,10 +104,10 @@ bool closestPoint(const SurfaceModel& model, QueryScratch& scratch, const Vec3& 
       }
       continue;
     }
-    const int left = node.leftChild();
-    const int right = node.rightChild();
-    const double left_bound = boundSquared(bvh.getBV(left).bv, p, best);
-    const double right_bound = boundSquared(bvh.getBV(right).bv, p, best);
+    const int left = node.first_child;
+    const int right = node.first_child + 1;
+    const double left_bound = boundSquared(boxes[left], p);
+    const double right_bound = boundSquared(boxes[right], p);
     // Push the farther child first so the nearer one is explored first. The stack never holds
     // more than depth + 1 entries (each pop pushes at most two, one per level stays pending).
     const bool left_first = left_bound <= right_bound;

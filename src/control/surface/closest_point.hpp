@@ -1,7 +1,8 @@
 #pragma once
 // RT closest-point query of the probe TCP on a SurfaceModel: traverses the model's FCL
-// BVHModel<OBBRSS> with a fixed-size stack, nearer child first, pruning with exact point-to-OBB
-// and point-to-RSS distance lower bounds, and starts from the last query's triangle as the
+// BVHModel<OBBRSS> tree (FCL's nodes, children and OBBs, read from the compact bvh_boxes copy)
+// with a fixed-size stack, nearer child first, pruning with the exact point-to-OBB distance
+// (a true lower bound, so the result is exact), and starts from the last query's triangle as the
 // initial upper bound (warm start). Exact point-triangle closest point (Ericson, Real-Time
 // Collision Detection 5.1.5) with face/edge/vertex detection; the sign of d comes from that
 // feature's angle-weighted pseudo-normal. Fills SurfacePoint (surface_point.hpp) including the

@@ -4,8 +4,10 @@
 #include <fcl/math/bv/OBBRSS.h>
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <exception>
+#include <thread>
 
 #include "control/surface/closest_point.hpp"
 
@@ -14,6 +16,11 @@ namespace ius::surface {
 namespace {
 
 std::atomic<std::uint64_t> g_next_model_id{1};
+
+double millisecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
+}
 
 double cornerAngle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::atan2(a.cross(b).norm(), a.dot(b));
@@ -41,6 +48,7 @@ int treeDepth(const SurfaceBvh& bvh) {
 SurfaceBuildResult buildSurfaceModel(geometry::TriangleMesh mesh,
                                      const SurfaceBuildParams& params) {
   SurfaceBuildResult result;
+  const auto build_start = std::chrono::steady_clock::now();
   if (auto error = geometry::validateMesh(mesh, params.limits)) {
     result.error = "mesh: " + *error;
     return result;
@@ -114,23 +122,45 @@ SurfaceBuildResult buildSurfaceModel(geometry::TriangleMesh mesh,
       i = j;
     }
 
+    model->build_timings.normals_ms = millisecondsSince(build_start);
+    // The FCL tree and the chart are independent: build the tree on a second thread.
+    auto bvh = std::make_shared<SurfaceBvh>();
+    bool bvh_ok = false;
+    double bvh_ms = 0.0;
+    std::thread bvh_thread([&mesh, &bvh, &bvh_ok, &bvh_ms, m, n] {
+      const auto bvh_start = std::chrono::steady_clock::now();
+      try {
+        std::vector<fcl::Triangle> triangles;
+        triangles.reserve(m);
+        for (const auto& tri : mesh.triangles) {
+          triangles.emplace_back(static_cast<std::size_t>(tri[0]), static_cast<std::size_t>(tri[1]),
+                                 static_cast<std::size_t>(tri[2]));
+        }
+        bvh_ok = bvh->beginModel(static_cast<int>(m), static_cast<int>(n)) == fcl::BVH_OK &&
+                 bvh->addSubModel(mesh.vertices, triangles) == fcl::BVH_OK &&
+                 bvh->endModel() == fcl::BVH_OK;
+      } catch (const std::exception&) {
+        bvh_ok = false;  // out of memory: reported as a failed build
+      }
+      bvh_ms = millisecondsSince(bvh_start);
+    });
     // Chart.
-    if (auto error = buildChart(mesh, params.chart, model->chart)) {
-      result.error = "chart: " + *error;
+    const auto chart_start = std::chrono::steady_clock::now();
+    std::optional<std::string> chart_error;
+    try {
+      chart_error = buildChart(mesh, params.chart, model->chart);
+    } catch (...) {
+      bvh_thread.join();
+      throw;
+    }
+    bvh_thread.join();
+    if (chart_error) {
+      result.error = "chart: " + *chart_error;
       return result;
     }
-
-    // FCL bounding-volume hierarchy.
-    auto bvh = std::make_shared<SurfaceBvh>();
-    std::vector<fcl::Triangle> triangles;
-    triangles.reserve(m);
-    for (const auto& tri : mesh.triangles) {
-      triangles.emplace_back(static_cast<std::size_t>(tri[0]), static_cast<std::size_t>(tri[1]),
-                             static_cast<std::size_t>(tri[2]));
-    }
-    if (bvh->beginModel(static_cast<int>(m), static_cast<int>(n)) != fcl::BVH_OK ||
-        bvh->addSubModel(mesh.vertices, triangles) != fcl::BVH_OK ||
-        bvh->endModel() != fcl::BVH_OK) {
+    model->build_timings.chart_ms = millisecondsSince(chart_start);
+    model->build_timings.bvh_ms = bvh_ms;
+    if (!bvh_ok) {
       result.error = "bvh: FCL could not build the BVHModel";
       return result;
     }
@@ -141,7 +171,18 @@ SurfaceBuildResult buildSurfaceModel(geometry::TriangleMesh mesh,
                      std::to_string(QueryScratch::kStackCapacity);
       return result;
     }
+    model->bvh_boxes.resize(static_cast<std::size_t>(bvh->getNumBVs()));
+    for (int i = 0; i < bvh->getNumBVs(); ++i) {
+      const auto& node = bvh->getBV(i);
+      BvhBox& box = model->bvh_boxes[static_cast<std::size_t>(i)];
+      box.axes_transposed = node.bv.obb.axis.transpose();
+      box.center = node.bv.obb.To;
+      box.extent = node.bv.obb.extent;
+      box.first_child = node.first_child;
+      box.triangle = node.isLeaf() ? node.primitiveId() : -1;
+    }
     model->bvh = std::move(bvh);
+    model->build_timings.total_ms = millisecondsSince(build_start);
     model->mesh = std::move(mesh);
     result.model = std::move(model);
   } catch (const std::exception& error) {

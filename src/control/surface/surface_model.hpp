@@ -28,6 +28,17 @@ namespace ius::surface {
 
 using SurfaceBvh = fcl::BVHModel<fcl::OBBRSS<double>>;
 
+// FCL's oriented box of one BVH node, copied into a compact, cache-line aligned array in FCL's
+// node order (same indices, same children), so the RT traversal touches 128 bytes per node
+// instead of FCL's 256-byte BVNode<OBBRSS>.
+struct alignas(64) BvhBox {
+  Eigen::Matrix3d axes_transposed;  // rows: the OBB axes
+  Eigen::Vector3d center;
+  Eigen::Vector3d extent;  // half lengths
+  int first_child;         // FCL's: >= 0 internal (children first_child, first_child + 1)
+  int triangle;            // leaf: the triangle index; -1 for internal nodes
+};
+
 struct SurfaceModel {
   std::uint64_t id = 0;  // unique per build; query scratch uses it to drop a stale warm start
   geometry::TriangleMesh mesh;
@@ -38,8 +49,13 @@ struct SurfaceModel {
   std::vector<Eigen::Vector3i> triangle_edges;
   SurfaceChart chart;
   std::shared_ptr<const SurfaceBvh> bvh;  // model frame = base frame; leaves hold one triangle
+  std::vector<BvhBox> bvh_boxes;          // bvh_boxes[i] mirrors bvh->getBV(i).bv.obb
   int bvh_depth = 0;                      // levels below the root (a lone root has depth 0)
   double mean_edge_length = 0.0;          // m
+  // Where the build time went (ms), for the ingest budget.
+  struct BuildTimings {
+    double normals_ms = 0.0, chart_ms = 0.0, bvh_ms = 0.0, total_ms = 0.0;
+  } build_timings;
 };
 
 struct SurfaceBuildParams {
