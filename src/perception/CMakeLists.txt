@@ -10,3 +10,8 @@ ius_add_library(ius_perception
  fusion/mesh_error.cpp fusion/fusion_roi.cpp scene/sim_work_cell.cpp
   PUBLIC_LIBS ius_geometry Eigen3::Eigen ${OpenCV_LIBS} Threads::Threads)
 target_include_directories(ius_perception SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+
+# View planning needs the robot model.
+ius_add_library(ius_perception_views
+  SOURCES views/view_planner.cpp
+  PUBLIC_LIBS ius_perception ius_model)

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include <opencv2/imgproc.hpp>
 #include <open3d/camera/PinholeCameraIntrinsic.h>
 #include <open3d/geometry/Image.h>
 #include <open3d/geometry/RGBDImage.h>
