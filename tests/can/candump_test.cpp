@@ -10,6 +10,7 @@
 #include <string>
 
 #include "drivers/can/candump_log.hpp"
+#include "drivers/can/virtual_bus.hpp"
 
 using namespace ius::can;
 
@@ -55,10 +56,12 @@ TEST_CASE("candump lines are formatted as can-utils writes them", "[can][candump
   CHECK(formatCandumpLine(frames[1], "can0") == "(1436509052.250000) can0 12345678#DEAD");
   CHECK(formatCandumpLine(frames[2], "can0") == "(1436509052.251000) can0 7FF#R");
   CHECK(formatCandumpLine(frames[3], "can0") == "(1436509052.251500) can0 100#R8");
-  CHECK(formatCandumpLine(frames[4], "can1") == "(1436509052.252000) can1 181##1A0A1A2A3A4A5A6A7A8A9AAAB");
+  CHECK(formatCandumpLine(frames[4], "can1") ==
+        "(1436509052.252000) can1 181##1A0A1A2A3A4A5A6A7A8A9AAAB");
   CHECK(formatCandumpLine(frames[5], "can1") == "(1436509052.252100) can1 0A0##0DEAD");
   CHECK(formatCandumpLine(frames[6], "can0") == "(1436509052.253000) can0 000#");
-  CHECK(formatCandumpLine(frames[7], "can0") == "(1436509052.254000) can0 20000040#0000000000000000");
+  CHECK(formatCandumpLine(frames[7], "can0") ==
+        "(1436509052.254000) can0 20000040#0000000000000000");
 }
 
 TEST_CASE("every frame kind survives format then parse", "[can][candump]") {
@@ -113,15 +116,20 @@ TEST_CASE("python3-can reads our candump log and we read its log", "[can][candum
       "import can,sys\n"
       "for m in can.CanutilsLogReader(sys.argv[1]):\n"
       "    print('%X %d %d %d %d %d %s %.6f %s' % (m.arbitration_id, m.is_extended_id, m.is_fd,\n"
-      "          m.bitrate_switch, m.is_remote_frame, m.dlc, m.data.hex().upper(), m.timestamp, m.channel))\n"
+      "          m.bitrate_switch, m.is_remote_frame, m.dlc, m.data.hex().upper(), m.timestamp, "
+      "m.channel))\n"
       "w = can.CanutilsLogWriter(sys.argv[2], channel='vcan0')\n"
-      "w.on_message_received(can.Message(timestamp=1500000000.5, arbitration_id=0x181, is_extended_id=False, data=[1,2,3,4,5,6,7,8]))\n"
-      "w.on_message_received(can.Message(timestamp=1500000000.75, arbitration_id=0x1ABCDE, is_extended_id=True, data=[9]))\n"
-      "w.on_message_received(can.Message(timestamp=1500000001.0, arbitration_id=0x205, is_extended_id=False, is_fd=True, bitrate_switch=True, data=list(range(12))))\n"
+      "w.on_message_received(can.Message(timestamp=1500000000.5, arbitration_id=0x181, "
+      "is_extended_id=False, data=[1,2,3,4,5,6,7,8]))\n"
+      "w.on_message_received(can.Message(timestamp=1500000000.75, arbitration_id=0x1ABCDE, "
+      "is_extended_id=True, data=[9]))\n"
+      "w.on_message_received(can.Message(timestamp=1500000001.0, arbitration_id=0x205, "
+      "is_extended_id=False, is_fd=True, bitrate_switch=True, data=list(range(12))))\n"
       "w.stop()\n";
   const std::string script_path = dir + "_read.py";
   std::ofstream(script_path) << script;
-  const std::string out = runCommand("/usr/bin/python3 " + script_path + " " + ours + " " + theirs + " 2>&1");
+  const std::string out =
+      runCommand("/usr/bin/python3 " + script_path + " " + ours + " " + theirs + " 2>&1");
   INFO(out);
   std::istringstream lines(out);
   std::string line;
@@ -204,4 +212,37 @@ TEST_CASE("the player replays a log with its original spacing", "[can][candump]"
   while (player.receive(f)) ++rest;
   CHECK(rest == 6);  // the can1 entry is filtered out
   CHECK(player.finished());
+}
+
+TEST_CASE("the recorder logs what a port sends and receives, readable as a log", "[can][candump]") {
+  const std::string name = "rec_" + std::to_string(getpid());
+  const std::string path = "/tmp/ius_rec_" + std::to_string(getpid()) + ".log";
+  VirtualBusPort::unlink(name);
+  ManualClock clock(1700000000 * kNsPerS);
+  VirtualBusOptions options;
+  options.clock = &clock;
+  VirtualBusPort a(name, options), b(name, options);
+  {
+    CandumpWriter writer(path);
+    RecordingPort recorded(a, writer, "can0", clock);
+    const std::uint8_t d[2] = {0xBE, 0xEF};
+    REQUIRE(recorded.send(makeFrame(0x201, d)) == SendStatus::kOk);
+    clock.advance(kNsPerMs);
+    b.send(makeFrame(0x181, d));
+    clock.advance(kNsPerMs);
+    Frame f;
+    REQUIRE(recorded.receive(f));
+    CHECK(writer.linesWritten() == 2);
+  }
+  const auto entries = readCandumpFile(path);
+  REQUIRE(entries.size() == 2);
+  CHECK(entries[0].frame.id() == 0x201);
+  CHECK(entries[0].frame.timestamp_ns == 1700000000 * kNsPerS);
+  CHECK(entries[1].frame.id() == 0x181);
+  CHECK(entries[1].frame.data()[1] == 0xEF);
+  // The receive stamp is the end of the frame on the wire.
+  CHECK(entries[1].frame.timestamp_ns > 1700000000 * kNsPerS + kNsPerMs);
+  CHECK(entries[1].frame.timestamp_ns < 1700000000 * kNsPerS + 2 * kNsPerMs);
+  std::remove(path.c_str());
+  VirtualBusPort::unlink(name);
 }

@@ -38,7 +38,9 @@ Frame counterFrame(std::uint32_t id, std::uint16_t n) {
 }  // namespace
 
 TEST_CASE("fault specs parse into rules", "[can][faults]") {
-  const auto rules = parseFaultSpec("drop=0.1,seed=3;delay=2ms@0x181; babble=0x001,period=50us,at=1s ;busoff=500ms,for=100ms;silent=2s,dir=tx;corrupt=0.5@0x180-0x1ff");
+  const auto rules = parseFaultSpec(
+      "drop=0.1,seed=3;delay=2ms@0x181; babble=0x001,period=50us,at=1s "
+      ";busoff=500ms,for=100ms;silent=2s,dir=tx;corrupt=0.5@0x180-0x1ff");
   REQUIRE(rules.size() == 6);
   CHECK(rules[0].kind == FaultKind::kDrop);
   CHECK(rules[0].probability == 0.1);
@@ -61,14 +63,10 @@ TEST_CASE("fault specs parse into rules", "[can][faults]") {
 
 TEST_CASE("bad fault specs are rejected naming the field and value", "[can][faults]") {
   const std::pair<const char*, const char*> bad[] = {
-      {"drop=1.5", "drop = '1.5'"},
-      {"delay=2", "delay = '2'"},
-      {"explode=1", "fault = 'explode'"},
-      {"drop=0.1,colour=red", "option = 'colour'"},
-      {"drop=0.1,dir=up", "dir = 'up'"},
-      {"delay=1ms@0x200-0x100", "@id = '0x200-0x100'"},
-      {"babble=0x900", "babble = '900'"},
-      {"drop", "<fault>=<value>"},
+      {"drop=1.5", "drop = '1.5'"},       {"delay=2", "delay = '2'"},
+      {"explode=1", "fault = 'explode'"}, {"drop=0.1,colour=red", "option = 'colour'"},
+      {"drop=0.1,dir=up", "dir = 'up'"},  {"delay=1ms@0x200-0x100", "@id = '0x200-0x100'"},
+      {"babble=0x900", "babble = '900'"}, {"drop", "<fault>=<value>"},
   };
   for (const auto& [spec, expected] : bad) {
     INFO(spec);

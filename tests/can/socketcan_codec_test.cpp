@@ -45,7 +45,8 @@ TEST_CASE("reads of 16 and 72 bytes decode to classical and FD frames", "[can][s
 }
 
 TEST_CASE("SO_TIMESTAMP and SO_RXQ_OVFL are read from the control messages", "[can][socketcan]") {
-  alignas(cmsghdr) std::uint8_t control[CMSG_SPACE(sizeof(timeval)) + CMSG_SPACE(sizeof(std::uint32_t))] = {};
+  alignas(cmsghdr)
+      std::uint8_t control[CMSG_SPACE(sizeof(timeval)) + CMSG_SPACE(sizeof(std::uint32_t))] = {};
   msghdr msg{};
   msg.msg_control = control;
   msg.msg_controllen = sizeof control;
@@ -99,7 +100,8 @@ TEST_CASE("error frames decode into bus-off, controller and counter details", "[
   CHECK_FALSE(decodeErrorFrame(makeFrame(0x40, {})).bus_off);  // a data frame is not an error
 }
 
-TEST_CASE("opening a SocketCAN port that cannot exist names the interface and the errno", "[can][socketcan]") {
+TEST_CASE("opening a SocketCAN port that cannot exist names the interface and the errno",
+          "[can][socketcan]") {
   try {
     SocketCanPort port("iusnocan0", SocketCanOptions{});
     FAIL("opened a port on an interface that does not exist");
@@ -111,12 +113,15 @@ TEST_CASE("opening a SocketCAN port that cannot exist names the interface and th
   CHECK_THROWS_AS(SocketCanPort("", SocketCanOptions{}), std::runtime_error);
 }
 
-TEST_CASE("the bus-off supervisor restarts a bus-off port from its own thread", "[can][socketcan]") {
+TEST_CASE("the bus-off supervisor restarts a bus-off port from its own thread",
+          "[can][socketcan]") {
   struct FakePort final : Port {
     SendStatus send(const Frame&) override { return SendStatus::kOk; }
     bool receive(Frame&) override { return false; }
     PortStatistics statistics() const override { return {}; }
-    BusState state() const override { return off.load() ? BusState::kBusOff : BusState::kErrorActive; }
+    BusState state() const override {
+      return off.load() ? BusState::kBusOff : BusState::kErrorActive;
+    }
     bool fdEnabled() const override { return false; }
     const char* name() const override { return "fake"; }
     std::atomic<bool> off{true};
@@ -130,7 +135,8 @@ TEST_CASE("the bus-off supervisor restarts a bus-off port from its own thread", 
       if (++calls == 3) port.off.store(false);  // recovered after the third restart
       return true;
     });
-    for (int i = 0; i < 2000 && calls.load() < 3; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    for (int i = 0; i < 2000 && calls.load() < 3; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     CHECK(supervisor.restarts() == 3);
   }

@@ -8,12 +8,15 @@
 #include <string>
 
 #include "drivers/can/frame_timing.hpp"
+#include "drivers/can/shared_clock.hpp"
 #include "drivers/can/virtual_bus.hpp"
 
 using namespace ius::can;
 
 namespace {
-std::string uniqueBus(const char* tag) { return std::string("test_") + tag + "_" + std::to_string(getpid()); }
+std::string uniqueBus(const char* tag) {
+  return std::string("test_") + tag + "_" + std::to_string(getpid());
+}
 
 struct BusFixture {
   explicit BusFixture(const char* tag, bool fd = false) : name(uniqueBus(tag)) {
@@ -48,12 +51,14 @@ TEST_CASE("virtual bus broadcasts to every other port and not back to the sender
   CHECK(b.statistics().rx_frames == 1);
 }
 
-TEST_CASE("frames pending together are arbitrated by id and take their exact wire time", "[can][vbus]") {
+TEST_CASE("frames pending together are arbitrated by id and take their exact wire time",
+          "[can][vbus]") {
   BusFixture bus("arb");
   VirtualBusPort a(bus.name, bus.options), b(bus.name, bus.options), c(bus.name, bus.options),
       rx(bus.name, bus.options);
   const std::uint8_t d8[8] = {0x55, 0xAA, 1, 2, 3, 4, 5, 6};
-  const Frame filler = makeFrame(0x700, d8), high = makeFrame(0x300, d8), low = makeFrame(0x080, {});
+  const Frame filler = makeFrame(0x700, d8), high = makeFrame(0x300, d8),
+              low = makeFrame(0x080, {});
   const std::int64_t d_fill = exactFrameBits(filler).durationNs(bus.options.rates);
   const std::int64_t d_low = exactFrameBits(low).durationNs(bus.options.rates);
   const std::int64_t d_high = exactFrameBits(high).durationNs(bus.options.rates);
@@ -100,7 +105,8 @@ TEST_CASE("measured bus load equals busy time over elapsed time", "[can][vbus]")
     }
     bus.clock.advance(kNsPerMs);
     Frame f;
-    while (rx.receive(f)) {}
+    while (rx.receive(f)) {
+    }
   }
   const double load = meter.sample();
   CHECK(load == Approx(static_cast<double>(expected_busy) / (100.0 * kNsPerMs)).epsilon(1e-9));
@@ -149,7 +155,8 @@ TEST_CASE("a reader that falls behind the ring counts what it lost", "[can][vbus
   const int total = VirtualBusPort::kRingSize + 100;
   int sent = 0;
   while (sent < total) {
-    for (int k = 0; k < 32 && sent < total; ++k, ++sent) REQUIRE(tx.send(makeFrame(0x100, {})) == SendStatus::kOk);
+    for (int k = 0; k < 32 && sent < total; ++k, ++sent)
+      REQUIRE(tx.send(makeFrame(0x100, {})) == SendStatus::kOk);
     bus.clock.advance(10 * kNsPerMs);
     tx.pump();
   }
@@ -187,7 +194,8 @@ TEST_CASE("two processes exchange frames over the same named bus", "[can][vbus]"
           }
           Frame reply = f;
           reply.raw.can_id = 0x300 + (f.id() - 0x200);
-          while (port.send(reply) == SendStatus::kQueueFull) {}
+          while (port.send(reply) == SendStatus::kQueueFull) {
+          }
         }
       } catch (...) {
         code = 2;
@@ -222,4 +230,52 @@ TEST_CASE("two processes exchange frames over the same named bus", "[can][vbus]"
     close(ready[1]);
   }
   VirtualBusPort::unlink(name);
+}
+
+TEST_CASE("a shared clock drives the virtual bus in lockstep across processes", "[can][vbus][clock]") {
+  const std::string clock_name = uniqueBus("clk"), bus_name = uniqueBus("clkbus");
+  SharedClock::unlink(clock_name);
+  VirtualBusPort::unlink(bus_name);
+  SharedClock clock(clock_name, 5 * kNsPerS);
+  VirtualBusOptions options;
+  options.clock = &clock;
+  VirtualBusPort parent(bus_name, options);
+  int ready[2];
+  REQUIRE(pipe(ready) == 0);
+  const pid_t child = fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {
+    SharedClock child_clock(clock_name);
+    VirtualBusOptions child_options;
+    child_options.clock = &child_clock;
+    VirtualBusPort port(bus_name, child_options);
+    const char byte = child_clock.nowNs() == 5 * kNsPerS ? 'r' : 'x';
+    if (write(ready[1], &byte, 1) != 1) _exit(3);
+    // The frame is sent at simulated 5 s; report the simulated time it was seen at.
+    Frame f;
+    for (long spins = 0; spins < 200000000L; ++spins) {
+      if (port.receive(f)) {
+        const std::int64_t wire = exactFrameBits(makeFrame(0x080, {})).durationNs(child_options.rates);
+        _exit(f.timestamp_ns - 5 * kNsPerS == wire && child_clock.nowNs() >= f.timestamp_ns ? 0 : 4);
+      }
+    }
+    _exit(5);
+  }
+  char byte = 0;
+  REQUIRE(read(ready[0], &byte, 1) == 1);
+  CHECK(byte == 'r');  // the child saw the parent's time
+  REQUIRE(parent.send(makeFrame(0x080, {})) == SendStatus::kOk);  // a SYNC at simulated 5 s
+  // Simulated time moves in 10 us steps; the child may see the frame only after its wire time.
+  int status = 0;
+  for (int i = 0; i < 100000 && waitpid(child, &status, WNOHANG) == 0; ++i) {
+    if (clock.nowNs() < 5 * kNsPerS + kNsPerMs) clock.advance(10 * kNsPerUs);
+    parent.pump();
+    usleep(50);
+  }
+  CHECK(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 0);
+  close(ready[0]);
+  close(ready[1]);
+  SharedClock::unlink(clock_name);
+  VirtualBusPort::unlink(bus_name);
 }

@@ -30,7 +30,8 @@ board::Board boardWith(std::vector<board::Bus> buses, int drives_on_first, bool 
 }
 }  // namespace
 
-TEST_CASE("seven classical CST drives on one bus: hand-calculated figures and refusal", "[canopen][schedule]") {
+TEST_CASE("seven classical CST drives on one bus: hand-calculated figures and refusal",
+          "[canopen][schedule]") {
   board::Bus bus;
   bus.name = "can0";
   const auto b = boardWith({bus}, 7, false);

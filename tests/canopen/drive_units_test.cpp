@@ -18,7 +18,8 @@ DriveUnits pandaJoint1() {
 }
 }  // namespace
 
-TEST_CASE("position, velocity and torque convert with gear, counts and rated torque", "[canopen][units]") {
+TEST_CASE("position, velocity and torque convert with gear, counts and rated torque",
+          "[canopen][units]") {
   DriveUnits u = pandaJoint1();
   // A quarter of a joint turn is 25 motor turns: 409600 counts.
   CHECK(u.positionRad(409600) == Approx(std::numbers::pi / 2));

@@ -25,8 +25,8 @@ constexpr std::int64_t kCycle = can::kNsPerMs;
 constexpr std::int64_t kTick = 50 * can::kNsPerUs;
 
 struct Rig {
-  Rig(int drives, bool fd, const std::string& master_faults = "", const std::string& drive0_faults = "",
-      std::uint32_t drive0_rated = 870)
+  Rig(int drives, bool fd, const std::string& master_faults = "",
+      const std::string& drive0_faults = "", std::uint32_t drive0_rated = 870)
       : name("co_" + std::to_string(getpid()) + "_" + std::to_string(counter++)) {
     can::VirtualBusPort::unlink(name);
     options.rates = can::BitRates{1000000, fd ? 5000000u : 0u};
@@ -118,7 +118,8 @@ struct Rig {
 
 }  // namespace
 
-TEST_CASE("start-up configures every drive and CST torque reaches it in per-mille", "[canopen][master]") {
+TEST_CASE("start-up configures every drive and CST torque reaches it in per-mille",
+          "[canopen][master]") {
   const bool fd = GENERATE(false, true);
   INFO((fd ? "CAN FD" : "classical CAN"));
   Rig rig(3, fd);
@@ -151,7 +152,8 @@ TEST_CASE("start-up configures every drive and CST torque reaches it in per-mill
   CHECK(rig.events.empty());
 }
 
-TEST_CASE("an SDO abort during configuration fails start-up naming node, object and code", "[canopen][master][sdo]") {
+TEST_CASE("an SDO abort during configuration fails start-up naming node, object and code",
+          "[canopen][master][sdo]") {
   Rig rig(2, false);
   rig.drives_[1]->abortNextAccess(kTpdoMap, 2, abort::kNotMappable);
   REQUIRE(rig.startup() == StartupStatus::kFailed);
@@ -164,7 +166,8 @@ TEST_CASE("an SDO abort during configuration fails start-up naming node, object 
   CHECK(rig.drives_[1]->sdoAborts() == 1);
 }
 
-TEST_CASE("the emulator's own aborts reach the master: a bad mode value", "[canopen][master][sdo]") {
+TEST_CASE("the emulator's own aborts reach the master: a bad mode value",
+          "[canopen][master][sdo]") {
   // The drive rejects CSP mode 99 with 0x06090030; the SDO client reports it.
   Rig rig(1, false);
   can::VirtualBusPort client_port(rig.name, rig.options);
@@ -223,7 +226,8 @@ TEST_CASE("a missing node fails start-up on the boot-up timeout", "[canopen][mas
   CHECK(error.find("0x709") != std::string::npos);
 }
 
-TEST_CASE("a rated torque that differs from the board fails start-up with both values", "[canopen][master]") {
+TEST_CASE("a rated torque that differs from the board fails start-up with both values",
+          "[canopen][master]") {
   Rig rig(1, false, "", "", 900);
   REQUIRE(rig.startup() == StartupStatus::kFailed);
   const std::string error = rig.master->startupError();
@@ -232,7 +236,8 @@ TEST_CASE("a rated torque that differs from the board fails start-up with both v
   CHECK(error.find("870") != std::string::npos);
 }
 
-TEST_CASE("heartbeat loss raises the safe-state callback within the timeout", "[canopen][master][heartbeat]") {
+TEST_CASE("heartbeat loss raises the safe-state callback within the timeout",
+          "[canopen][master][heartbeat]") {
   Rig rig(2, true);
   REQUIRE(rig.startup() == StartupStatus::kReady);
   rig.master->setGoal(DriveGoal::kOperationEnabled);
@@ -260,7 +265,8 @@ TEST_CASE("heartbeat loss raises the safe-state callback within the timeout", "[
   CHECK(rig.countEvents(MasterEvent::kFeedbackLost, 0) == 0);
 }
 
-TEST_CASE("a drive fault: EMCY, fault event, no torque, then fault reset re-enables", "[canopen][master][fault]") {
+TEST_CASE("a drive fault: EMCY, fault event, no torque, then fault reset re-enables",
+          "[canopen][master][fault]") {
   Rig rig(2, false);
   REQUIRE(rig.startup() == StartupStatus::kReady);
   rig.master->setGoal(DriveGoal::kOperationEnabled);
@@ -296,7 +302,8 @@ TEST_CASE("quick stop removes torque and re-enabling restores it", "[canopen][ma
   rig.cycle();
   CHECK(rig.drives_[0]->appliedTorquePermille() == 57);
   rig.master->setGoal(DriveGoal::kQuickStop);
-  REQUIRE(rig.runUntil([&] { return rig.master->feedback(0).state == DriveState::kQuickStopActive; }, 5));
+  REQUIRE(rig.runUntil(
+      [&] { return rig.master->feedback(0).state == DriveState::kQuickStopActive; }, 5));
   CHECK(rig.drives_[0]->appliedTorquePermille() == 0);
   CHECK(rig.master->commandedPermille(0) == 0);
   rig.master->setGoal(DriveGoal::kOperationEnabled);
@@ -306,7 +313,8 @@ TEST_CASE("quick stop removes torque and re-enabling restores it", "[canopen][ma
   CHECK(rig.drives_[0]->appliedTorquePermille() == 57);
 }
 
-TEST_CASE("with 10% frame loss the master keeps cycling with bounded missed feedback", "[canopen][master][faults]") {
+TEST_CASE("with 10% frame loss the master keeps cycling with bounded missed feedback",
+          "[canopen][master][faults]") {
   Rig rig(2, true, "drop=0.1,seed=5");
   REQUIRE(rig.startup(5000) == StartupStatus::kReady);
   rig.master->setGoal(DriveGoal::kOperationEnabled);
@@ -317,7 +325,8 @@ TEST_CASE("with 10% frame loss the master keeps cycling with bounded missed feed
   const int cycles = 2000;
   for (int i = 0; i < cycles; ++i) {
     rig.cycle();
-    for (int d = 0; d < 2; ++d) worst_gap = std::max(worst_gap, rig.master->feedback(d).consecutive_missed);
+    for (int d = 0; d < 2; ++d)
+      worst_gap = std::max(worst_gap, rig.master->feedback(d).consecutive_missed);
     enabled_cycles += rig.drives_[0]->driveState() == DriveState::kOperationEnabled;
   }
   const double missed = static_cast<double>(rig.master->feedback(0).missed_total) / cycles;
@@ -333,7 +342,8 @@ TEST_CASE("with 10% frame loss the master keeps cycling with bounded missed feed
   CHECK(rig.master_fault->faults().dropped > 0);
 }
 
-TEST_CASE("a silent node (fault injector) is detected by its heartbeat", "[canopen][master][faults]") {
+TEST_CASE("a silent node (fault injector) is detected by its heartbeat",
+          "[canopen][master][faults]") {
   Rig rig(2, false, "", "silent=1500ms");
   REQUIRE(rig.startup() == StartupStatus::kReady);
   rig.master->setGoal(DriveGoal::kOperationEnabled);

@@ -53,9 +53,13 @@ std::uint8_t fdDlcForLength(std::uint8_t len) {
   return 15;
 }
 
-std::uint8_t fdLengthForDlc(std::uint8_t dlc) { return kFdLengths[dlc & 0x0F]; }
+std::uint8_t fdLengthForDlc(std::uint8_t dlc) {
+  return kFdLengths[dlc & 0x0F];
+}
 
-bool isValidFdLength(std::uint8_t len) { return fdLengthForDlc(fdDlcForLength(len)) == len; }
+bool isValidFdLength(std::uint8_t len) {
+  return fdLengthForDlc(fdDlcForLength(len)) == len;
+}
 
 bool isTransmittable(const Frame& frame) {
   if (frame.isError()) return false;

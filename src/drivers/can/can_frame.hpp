@@ -15,8 +15,8 @@ inline constexpr std::uint8_t kClassicMaxLen = CAN_MAX_DLEN;  // 8
 inline constexpr std::uint8_t kFdMaxLen = CANFD_MAX_DLEN;     // 64
 
 struct Frame {
-  canfd_frame raw{};          // can_id keeps the kernel flags: CAN_EFF_FLAG, CAN_RTR_FLAG, CAN_ERR_FLAG
-  bool fd = false;            // true: a CAN FD frame (raw.flags may hold CANFD_BRS / CANFD_ESI)
+  canfd_frame raw{};  // can_id keeps the kernel flags: CAN_EFF_FLAG, CAN_RTR_FLAG, CAN_ERR_FLAG
+  bool fd = false;    // true: a CAN FD frame (raw.flags may hold CANFD_BRS / CANFD_ESI)
   std::int64_t timestamp_ns = 0;  // receive time (port clock), or the time a log says
 
   std::uint32_t id() const { return raw.can_id & (isExtended() ? CAN_EFF_MASK : CAN_SFF_MASK); }
@@ -31,7 +31,8 @@ struct Frame {
 // A classical data frame with a standard (11-bit) id. Bytes beyond 8 are ignored.
 Frame makeFrame(std::uint32_t id, std::span<const std::uint8_t> payload);
 // A CAN FD frame (bit-rate switch on by default). len is rounded up to a valid FD length.
-Frame makeFdFrame(std::uint32_t id, std::span<const std::uint8_t> payload, bool bit_rate_switch = true);
+Frame makeFdFrame(std::uint32_t id, std::span<const std::uint8_t> payload,
+                  bool bit_rate_switch = true);
 Frame makeExtendedFrame(std::uint32_t id29, std::span<const std::uint8_t> payload);
 Frame makeRemoteFrame(std::uint32_t id, std::uint8_t requested_len);
 
@@ -61,7 +62,11 @@ inline std::uint32_t getU32(const std::uint8_t* p) {
   return static_cast<std::uint32_t>(p[0]) | (static_cast<std::uint32_t>(p[1]) << 8) |
          (static_cast<std::uint32_t>(p[2]) << 16) | (static_cast<std::uint32_t>(p[3]) << 24);
 }
-inline std::int16_t getI16(const std::uint8_t* p) { return static_cast<std::int16_t>(getU16(p)); }
-inline std::int32_t getI32(const std::uint8_t* p) { return static_cast<std::int32_t>(getU32(p)); }
+inline std::int16_t getI16(const std::uint8_t* p) {
+  return static_cast<std::int16_t>(getU16(p));
+}
+inline std::int32_t getI32(const std::uint8_t* p) {
+  return static_cast<std::int32_t>(getU32(p));
+}
 
 }  // namespace ius::can

@@ -37,8 +37,8 @@ std::string formatCandumpLine(const Frame& frame, std::string_view interface) {
   line.push_back(' ');
   char id[16];
   if (frame.isExtended() || frame.isError()) {
-    const std::uint32_t value =
-        frame.isError() ? (frame.raw.can_id & (CAN_ERR_MASK | CAN_ERR_FLAG)) : (frame.raw.can_id & CAN_EFF_MASK);
+    const std::uint32_t value = frame.isError() ? (frame.raw.can_id & (CAN_ERR_MASK | CAN_ERR_FLAG))
+                                                : (frame.raw.can_id & CAN_EFF_MASK);
     std::snprintf(id, sizeof id, "%08X", value);
   } else {
     std::snprintf(id, sizeof id, "%03X", frame.raw.can_id & CAN_SFF_MASK);
@@ -61,31 +61,38 @@ std::string formatCandumpLine(const Frame& frame, std::string_view interface) {
 }
 
 std::optional<LogEntry> parseCandumpLine(std::string_view line, std::string* error) {
-  while (!line.empty() && (line.back() == '\n' || line.back() == '\r' || line.back() == ' ')) line.remove_suffix(1);
-  if (line.size() < 3 || line.front() != '(') return failParse(error, "expected '(' timestamp at the start");
+  while (!line.empty() && (line.back() == '\n' || line.back() == '\r' || line.back() == ' '))
+    line.remove_suffix(1);
+  if (line.size() < 3 || line.front() != '(')
+    return failParse(error, "expected '(' timestamp at the start");
   const auto close = line.find(')');
   if (close == std::string_view::npos) return failParse(error, "timestamp has no ')'");
   const std::string_view stamp = line.substr(1, close - 1);
   const auto dot = stamp.find('.');
-  if (dot == std::string_view::npos) return failParse(error, "timestamp '" + std::string(stamp) + "' has no '.'");
+  if (dot == std::string_view::npos)
+    return failParse(error, "timestamp '" + std::string(stamp) + "' has no '.'");
   long long sec = 0, frac = 0;
   const std::string_view frac_text = stamp.substr(dot + 1);
   if (std::from_chars(stamp.data(), stamp.data() + dot, sec).ec != std::errc() ||
       frac_text.empty() || frac_text.size() > 9 ||
-      std::from_chars(frac_text.data(), frac_text.data() + frac_text.size(), frac).ec != std::errc()) {
+      std::from_chars(frac_text.data(), frac_text.data() + frac_text.size(), frac).ec !=
+          std::errc()) {
     return failParse(error, "timestamp '" + std::string(stamp) + "' is not <seconds>.<fraction>");
   }
   for (std::size_t i = frac_text.size(); i < 9; ++i) frac *= 10;
   std::string_view rest = line.substr(close + 1);
   while (!rest.empty() && rest.front() == ' ') rest.remove_prefix(1);
   const auto space = rest.find(' ');
-  if (space == std::string_view::npos) return failParse(error, "expected '<interface> <frame>' after the timestamp");
+  if (space == std::string_view::npos)
+    return failParse(error, "expected '<interface> <frame>' after the timestamp");
   LogEntry entry;
   entry.interface = std::string(rest.substr(0, space));
   std::string_view text = rest.substr(space + 1);
-  if (const auto trailing = text.find(' '); trailing != std::string_view::npos) text = text.substr(0, trailing);
+  if (const auto trailing = text.find(' '); trailing != std::string_view::npos)
+    text = text.substr(0, trailing);
   const auto hash = text.find('#');
-  if (hash == std::string_view::npos || hash == 0) return failParse(error, "frame '" + std::string(text) + "' has no '<id>#'");
+  if (hash == std::string_view::npos || hash == 0)
+    return failParse(error, "frame '" + std::string(text) + "' has no '<id>#'");
   std::uint32_t id = 0;
   for (std::size_t i = 0; i < hash; ++i) {
     const int v = hexValue(text[i]);
@@ -94,17 +101,21 @@ std::optional<LogEntry> parseCandumpLine(std::string_view line, std::string* err
   }
   Frame& frame = entry.frame;
   if (hash == 3) {
-    if (id > CAN_SFF_MASK) return failParse(error, "standard id " + std::string(text.substr(0, hash)) + " exceeds 0x7FF");
+    if (id > CAN_SFF_MASK)
+      return failParse(error,
+                       "standard id " + std::string(text.substr(0, hash)) + " exceeds 0x7FF");
     frame.raw.can_id = id;
   } else if (hash == 8) {
     frame.raw.can_id = (id & CAN_ERR_FLAG) ? id : ((id & CAN_EFF_MASK) | CAN_EFF_FLAG);
   } else {
-    return failParse(error, "id '" + std::string(text.substr(0, hash)) + "' must have 3 or 8 hex digits");
+    return failParse(error,
+                     "id '" + std::string(text.substr(0, hash)) + "' must have 3 or 8 hex digits");
   }
   std::string_view data = text.substr(hash + 1);
   std::size_t max_len = kClassicMaxLen;
   if (!data.empty() && data.front() == '#') {
-    if (data.size() < 2 || hexValue(data[1]) < 0) return failParse(error, "CAN FD frame needs a flags digit after '##'");
+    if (data.size() < 2 || hexValue(data[1]) < 0)
+      return failParse(error, "CAN FD frame needs a flags digit after '##'");
     frame.fd = true;
     frame.raw.flags = static_cast<std::uint8_t>(hexValue(data[1]));
     data.remove_prefix(2);
@@ -113,14 +124,17 @@ std::optional<LogEntry> parseCandumpLine(std::string_view line, std::string* err
     frame.raw.can_id |= CAN_RTR_FLAG;
     if (data.size() > 1) {
       const int len = hexValue(data[1]);
-      if (len < 0 || len > 8) return failParse(error, "remote frame length '" + std::string(data.substr(1)) + "' is not 0..8");
+      if (len < 0 || len > 8)
+        return failParse(error,
+                         "remote frame length '" + std::string(data.substr(1)) + "' is not 0..8");
       frame.raw.len = static_cast<std::uint8_t>(len);
     }
     frame.timestamp_ns = sec * 1000000000 + frac;
     return entry;
   }
   if (data.size() % 2 != 0 || data.size() / 2 > max_len) {
-    return failParse(error, "data '" + std::string(data) + "' is not whole bytes within " + std::to_string(max_len));
+    return failParse(error, "data '" + std::string(data) + "' is not whole bytes within " +
+                                std::to_string(max_len));
   }
   for (std::size_t i = 0; i < data.size() / 2; ++i) {
     const int hi = hexValue(data[2 * i]), lo = hexValue(data[2 * i + 1]);
@@ -129,14 +143,17 @@ std::optional<LogEntry> parseCandumpLine(std::string_view line, std::string* err
   }
   frame.raw.len = static_cast<std::uint8_t>(data.size() / 2);
   if (frame.fd && !isValidFdLength(frame.raw.len)) {
-    return failParse(error, "CAN FD length " + std::to_string(frame.raw.len) + " is not a valid FD length");
+    return failParse(
+        error, "CAN FD length " + std::to_string(frame.raw.len) + " is not a valid FD length");
   }
   frame.timestamp_ns = sec * 1000000000 + frac;
   return entry;
 }
 
 CandumpWriter::CandumpWriter(const std::string& path) : file_(std::fopen(path.c_str(), "w")) {
-  if (!file_) throw std::runtime_error("candump log '" + path + "': cannot open for writing: " + std::strerror(errno));
+  if (!file_)
+    throw std::runtime_error("candump log '" + path +
+                             "': cannot open for writing: " + std::strerror(errno));
 }
 
 CandumpWriter::~CandumpWriter() {
@@ -150,11 +167,14 @@ void CandumpWriter::write(const Frame& frame, std::string_view interface) {
   ++lines_;
 }
 
-void CandumpWriter::flush() { std::fflush(file_); }
+void CandumpWriter::flush() {
+  std::fflush(file_);
+}
 
 std::vector<LogEntry> readCandumpFile(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw std::runtime_error("candump log '" + path + "': cannot open: " + std::strerror(errno));
+  if (!in)
+    throw std::runtime_error("candump log '" + path + "': cannot open: " + std::strerror(errno));
   std::vector<LogEntry> entries;
   std::string line;
   int number = 0;
@@ -164,8 +184,8 @@ std::vector<LogEntry> readCandumpFile(const std::string& path) {
     std::string error;
     auto entry = parseCandumpLine(line, &error);
     if (!entry) {
-      throw std::runtime_error("candump log '" + path + "' line " + std::to_string(number) + ": " + error +
-                               " in '" + line + "'");
+      throw std::runtime_error("candump log '" + path + "' line " + std::to_string(number) + ": " +
+                               error + " in '" + line + "'");
     }
     entries.push_back(std::move(*entry));
   }
@@ -186,7 +206,8 @@ SendStatus CandumpPlayerPort::send(const Frame&) {
 }
 
 bool CandumpPlayerPort::receive(Frame& frame) {
-  while (next_ < entries_.size() && !interface_.empty() && entries_[next_].interface != interface_) ++next_;
+  while (next_ < entries_.size() && !interface_.empty() && entries_[next_].interface != interface_)
+    ++next_;
   if (next_ >= entries_.size()) return false;
   const LogEntry& entry = entries_[next_];
   const std::int64_t now = clock_.nowNs();

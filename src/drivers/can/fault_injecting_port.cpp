@@ -16,7 +16,8 @@ double FaultInjectingPort::Rng::uniform() {
   return static_cast<double>(z >> 11) * (1.0 / 9007199254740992.0);
 }
 
-FaultInjectingPort::FaultInjectingPort(Port& inner, std::vector<FaultRule> rules, const Clock& clock)
+FaultInjectingPort::FaultInjectingPort(Port& inner, std::vector<FaultRule> rules,
+                                       const Clock& clock)
     : inner_(inner), rules_(std::move(rules)), clock_(clock), start_ns_(clock.nowNs()) {
   for (const auto& rule : rules_) {
     rngs_.push_back(Rng{rule.seed});
@@ -27,13 +28,16 @@ FaultInjectingPort::FaultInjectingPort(Port& inner, std::vector<FaultRule> rules
 FaultInjectingPort::FaultInjectingPort(Port& inner, std::string_view spec, const Clock& clock)
     : FaultInjectingPort(inner, parseFaultSpec(spec), clock) {}
 
-bool FaultInjectingPort::applies(const FaultRule& rule, const Frame& frame, bool tx, std::int64_t t) const {
+bool FaultInjectingPort::applies(const FaultRule& rule, const Frame& frame, bool tx,
+                                 std::int64_t t) const {
   if (rule.direction == FaultDirection::kRx && tx) return false;
   if (rule.direction == FaultDirection::kTx && !tx) return false;
   return rule.activeAt(t) && rule.matchesId(frame.id());
 }
 
-bool FaultInjectingPort::chance(std::size_t i) { return rngs_[i].uniform() < rules_[i].probability; }
+bool FaultInjectingPort::chance(std::size_t i) {
+  return rngs_[i].uniform() < rules_[i].probability;
+}
 
 bool FaultInjectingPort::busOff(std::int64_t t) const {
   for (const auto& rule : rules_) {
@@ -45,24 +49,27 @@ bool FaultInjectingPort::busOff(std::int64_t t) const {
 bool FaultInjectingPort::silent(std::int64_t t, bool tx) const {
   for (const auto& rule : rules_) {
     if (rule.kind != FaultKind::kSilent || !rule.activeAt(t)) continue;
-    if (rule.direction == FaultDirection::kBoth || (rule.direction == FaultDirection::kTx) == tx) return true;
+    if (rule.direction == FaultDirection::kBoth || (rule.direction == FaultDirection::kTx) == tx)
+      return true;
   }
   return false;
 }
 
 FaultInjectingPort::Held* FaultInjectingPort::earliestDue(std::array<Held, kHoldCapacity>& queue,
-                                                         std::int64_t now) {
+                                                          std::int64_t now) {
   Held* best = nullptr;
   for (auto& slot : queue) {
     if (!slot.used || slot.due_ns > now) continue;
-    if (!best || slot.due_ns < best->due_ns || (slot.due_ns == best->due_ns && slot.order < best->order)) {
+    if (!best || slot.due_ns < best->due_ns ||
+        (slot.due_ns == best->due_ns && slot.order < best->order)) {
       best = &slot;
     }
   }
   return best;
 }
 
-void FaultInjectingPort::hold(std::array<Held, kHoldCapacity>& queue, const Frame& frame, std::int64_t due) {
+void FaultInjectingPort::hold(std::array<Held, kHoldCapacity>& queue, const Frame& frame,
+                              std::int64_t due) {
   for (auto& slot : queue) {
     if (!slot.used) {
       slot = Held{frame, due, next_order_++, true};

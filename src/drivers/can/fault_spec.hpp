@@ -24,15 +24,15 @@ enum class FaultDirection { kBoth, kRx, kTx };
 
 struct FaultRule {
   FaultKind kind = FaultKind::kDrop;
-  double probability = 1.0;          // drop/duplicate/corrupt/reorder/delay
-  std::int64_t delay_ns = 0;         // delay
-  std::uint32_t babble_id = 0;       // babble
+  double probability = 1.0;     // drop/duplicate/corrupt/reorder/delay
+  std::int64_t delay_ns = 0;    // delay
+  std::uint32_t babble_id = 0;  // babble
   std::int64_t babble_period_ns = 100000;
   std::uint8_t babble_len = 8;
-  std::int64_t start_ns = 0;         // at=, or the value of busoff= / silent=
-  std::int64_t duration_ns = -1;     // for=; -1 = forever
+  std::int64_t start_ns = 0;      // at=, or the value of busoff= / silent=
+  std::int64_t duration_ns = -1;  // for=; -1 = forever
   FaultDirection direction = FaultDirection::kBoth;
-  std::uint32_t id_low = 0;          // '@' selector, inclusive
+  std::uint32_t id_low = 0;  // '@' selector, inclusive
   std::uint32_t id_high = 0x1FFFFFFF;
   std::uint64_t seed = 1;
 

@@ -15,7 +15,8 @@ constexpr int kFdNominalTrailerBits = kClassicTrailerBits;
 class BitStream {
  public:
   void push(std::uint32_t value, int width) {
-    for (int i = width - 1; i >= 0; --i) bits_[count_++] = static_cast<std::uint8_t>((value >> i) & 1u);
+    for (int i = width - 1; i >= 0; --i)
+      bits_[count_++] = static_cast<std::uint8_t>((value >> i) & 1u);
   }
   int size() const { return count_; }
   const std::uint8_t* data() const { return bits_.data(); }
@@ -110,7 +111,7 @@ FrameBits exactFrameBits(const Frame& frame) {
   } else {
     s.push(id, 11);
   }
-  s.push(0, 1);  // RRS
+  s.push(0, 1);            // RRS
   if (!ext) s.push(0, 1);  // IDE
   s.push(1, 1);            // FDF
   s.push(0, 1);            // res

@@ -41,16 +41,16 @@ enum class ControllerProblem : std::uint8_t {
 
 struct ErrorFrameInfo {
   bool bus_off = false;
-  bool restarted = false;      // CAN_ERR_RESTARTED: the controller recovered
-  bool no_ack = false;         // CAN_ERR_ACK: nobody acknowledged (alone on the bus)
+  bool restarted = false;  // CAN_ERR_RESTARTED: the controller recovered
+  bool no_ack = false;     // CAN_ERR_ACK: nobody acknowledged (alone on the bus)
   bool tx_timeout = false;
   bool lost_arbitration = false;
   bool protocol_violation = false;
   bool transceiver = false;
   bool bus_error = false;
-  std::uint8_t controller = 0;  // CAN_ERR_CRTL_* bits from data[1]
-  bool error_warning = false;   // any RX/TX warning bit
-  bool error_passive = false;   // any RX/TX passive bit
+  std::uint8_t controller = 0;      // CAN_ERR_CRTL_* bits from data[1]
+  bool error_warning = false;       // any RX/TX warning bit
+  bool error_passive = false;       // any RX/TX passive bit
   std::uint8_t tx_error_count = 0;  // data[6]/data[7] when CAN_ERR_CNT is set
   std::uint8_t rx_error_count = 0;
   bool has_counters = false;

@@ -19,8 +19,9 @@ namespace ius::can {
 
 namespace {
 [[noreturn]] void fail(const std::string& interface, const char* call) {
-  throw std::runtime_error("SocketCAN '" + interface + "': " + call + " failed: " + std::strerror(errno) +
-                           (errno == EAFNOSUPPORT ? " (this kernel has no AF_CAN; use the virtual bus)" : ""));
+  throw std::runtime_error(
+      "SocketCAN '" + interface + "': " + call + " failed: " + std::strerror(errno) +
+      (errno == EAFNOSUPPORT ? " (this kernel has no AF_CAN; use the virtual bus)" : ""));
 }
 }  // namespace
 
@@ -47,16 +48,20 @@ SocketCanPort::SocketCanPort(const std::string& interface, const SocketCanOption
       setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_FILTER, options.filters.data(),
                  static_cast<socklen_t>(options.filters.size() * sizeof(can_filter))) != 0)
     closeAndFail("setsockopt(CAN_RAW_FILTER)");
-  if (setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &options.error_mask, sizeof options.error_mask) != 0)
+  if (setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &options.error_mask,
+                 sizeof options.error_mask) != 0)
     closeAndFail("setsockopt(CAN_RAW_ERR_FILTER)");
   if (setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_LOOPBACK, &loopback, sizeof loopback) != 0)
     closeAndFail("setsockopt(CAN_RAW_LOOPBACK)");
   if (setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_RECV_OWN_MSGS, &own, sizeof own) != 0)
     closeAndFail("setsockopt(CAN_RAW_RECV_OWN_MSGS)");
-  if (setsockopt(fd_, SOL_SOCKET, SO_TIMESTAMP, &on, sizeof on) != 0) closeAndFail("setsockopt(SO_TIMESTAMP)");
-  if (setsockopt(fd_, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof on) != 0) closeAndFail("setsockopt(SO_RXQ_OVFL)");
+  if (setsockopt(fd_, SOL_SOCKET, SO_TIMESTAMP, &on, sizeof on) != 0)
+    closeAndFail("setsockopt(SO_TIMESTAMP)");
+  if (setsockopt(fd_, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof on) != 0)
+    closeAndFail("setsockopt(SO_RXQ_OVFL)");
   if (options.send_buffer_bytes > 0 &&
-      setsockopt(fd_, SOL_SOCKET, SO_SNDBUF, &options.send_buffer_bytes, sizeof options.send_buffer_bytes) != 0)
+      setsockopt(fd_, SOL_SOCKET, SO_SNDBUF, &options.send_buffer_bytes,
+                 sizeof options.send_buffer_bytes) != 0)
     closeAndFail("setsockopt(SO_SNDBUF)");
   ifreq ifr{};
   std::strncpy(ifr.ifr_name, interface.c_str(), IFNAMSIZ - 1);
@@ -106,8 +111,10 @@ bool SocketCanPort::receive(Frame& frame) {
   if (meta.has_timestamp) frame.timestamp_ns = meta.timestamp_ns;
   if (meta.has_drop_count) {
     // The kernel counter is cumulative; count only what is new since the last frame.
-    if (have_drop_count_) counters_.add(counters_.rx_overflow, meta.drop_count - last_drop_count_);
-    else counters_.add(counters_.rx_overflow, meta.drop_count);
+    if (have_drop_count_)
+      counters_.add(counters_.rx_overflow, meta.drop_count - last_drop_count_);
+    else
+      counters_.add(counters_.rx_overflow, meta.drop_count);
     last_drop_count_ = meta.drop_count;
     have_drop_count_ = true;
   }
@@ -134,7 +141,8 @@ void SocketCanPort::onErrorFrame(const Frame& frame) {
   }
 }
 
-BusOffSupervisor::BusOffSupervisor(const Port& port, std::string interface, int retry_ms, RestartAction action)
+BusOffSupervisor::BusOffSupervisor(const Port& port, std::string interface, int retry_ms,
+                                   RestartAction action)
     : port_(port),
       interface_(std::move(interface)),
       retry_ms_(retry_ms),
@@ -154,7 +162,8 @@ BusOffSupervisor::~BusOffSupervisor() {
 
 bool BusOffSupervisor::restartWithIpLink(const std::string& interface) {
   std::string dev = interface;
-  char arg0[] = "ip", arg1[] = "link", arg2[] = "set", arg4[] = "type", arg5[] = "can", arg6[] = "restart";
+  char arg0[] = "ip", arg1[] = "link", arg2[] = "set", arg4[] = "type", arg5[] = "can",
+       arg6[] = "restart";
   char* argv[] = {arg0, arg1, arg2, dev.data(), arg4, arg5, arg6, nullptr};
   pid_t pid = 0;
   if (posix_spawnp(&pid, "ip", nullptr, nullptr, argv, environ) != 0) return false;

@@ -20,13 +20,13 @@
 namespace ius::can {
 
 struct SocketCanOptions {
-  bool fd = false;                    // CAN_RAW_FD_FRAMES
-  std::vector<can_filter> filters;    // empty: receive everything
+  bool fd = false;                  // CAN_RAW_FD_FRAMES
+  std::vector<can_filter> filters;  // empty: receive everything
   can_err_mask_t error_mask = CAN_ERR_BUSOFF | CAN_ERR_CRTL | CAN_ERR_ACK | CAN_ERR_RESTARTED |
                               CAN_ERR_TX_TIMEOUT | CAN_ERR_PROT | CAN_ERR_BUSERROR;
-  bool loopback = true;               // CAN_RAW_LOOPBACK: other sockets on this host see our frames
-  bool receive_own = false;           // CAN_RAW_RECV_OWN_MSGS
-  int send_buffer_bytes = 0;          // SO_SNDBUF when > 0
+  bool loopback = true;       // CAN_RAW_LOOPBACK: other sockets on this host see our frames
+  bool receive_own = false;   // CAN_RAW_RECV_OWN_MSGS
+  int send_buffer_bytes = 0;  // SO_SNDBUF when > 0
 };
 
 class SocketCanPort final : public Port {

@@ -35,7 +35,9 @@ std::uint64_t arbitrationKey(const Frame& f) {
          (static_cast<std::uint64_t>(id & 0x3FFFF) << 1) | rtr;
 }
 
-std::string shmName(const std::string& bus) { return "/ius_vcan_" + bus; }
+std::string shmName(const std::string& bus) {
+  return "/ius_vcan_" + bus;
+}
 }  // namespace
 
 struct TxEntry {
@@ -82,7 +84,8 @@ VirtualBusPort::VirtualBusPort(const std::string& bus_name, const VirtualBusOpti
     throw std::runtime_error("virtual CAN bus name '" + bus_name +
                              "' is invalid: expected a non-empty name without '/'");
   }
-  if (options_.rates.nominal == 0) throw std::runtime_error("virtual CAN bus '" + bus_name + "': bit rate 0");
+  if (options_.rates.nominal == 0)
+    throw std::runtime_error("virtual CAN bus '" + bus_name + "': bit rate 0");
   const std::string path = shmName(bus_name);
   bool created = true;
   int fd = shm_open(path.c_str(), O_RDWR | O_CREAT | O_EXCL, 0660);
@@ -98,12 +101,13 @@ VirtualBusPort::VirtualBusPort(const std::string& bus_name, const VirtualBusOpti
   if (created && ftruncate(fd, size) != 0) {
     const int err = errno;
     close(fd);
-    throw std::runtime_error("virtual CAN bus '" + bus_name + "': ftruncate failed: " + std::strerror(err));
+    throw std::runtime_error("virtual CAN bus '" + bus_name +
+                             "': ftruncate failed: " + std::strerror(err));
   }
   if (!created) {
     // The creator may still be sizing the segment.
     for (int i = 0; i < 1000; ++i) {
-      struct stat st{};
+      struct stat st {};
       if (fstat(fd, &st) == 0 && st.st_size >= size) break;
       usleep(1000);
     }
@@ -111,7 +115,8 @@ VirtualBusPort::VirtualBusPort(const std::string& bus_name, const VirtualBusOpti
   void* mem = mmap(nullptr, sizeof(VirtualBusSegment), PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0);
   close(fd);
   if (mem == MAP_FAILED) {
-    throw std::runtime_error("virtual CAN bus '" + bus_name + "': mmap failed: " + std::strerror(errno));
+    throw std::runtime_error("virtual CAN bus '" + bus_name +
+                             "': mmap failed: " + std::strerror(errno));
   }
   segment_ = static_cast<VirtualBusSegment*>(mem);
   auto& seg = *segment_;
@@ -124,10 +129,13 @@ VirtualBusPort::VirtualBusPort(const std::string& bus_name, const VirtualBusOpti
     seg.fd = options_.fd ? 1 : 0;
     seg.ready.store(kReady, std::memory_order_release);
   } else {
-    for (int i = 0; i < 1000 && seg.ready.load(std::memory_order_acquire) != kReady; ++i) usleep(1000);
+    for (int i = 0; i < 1000 && seg.ready.load(std::memory_order_acquire) != kReady; ++i)
+      usleep(1000);
     std::string problem;
-    if (seg.ready.load(std::memory_order_acquire) != kReady) problem = "the creator never finished initialising it";
-    else if (seg.magic != kMagic || seg.version != kLayoutVersion) problem = "layout version differs";
+    if (seg.ready.load(std::memory_order_acquire) != kReady)
+      problem = "the creator never finished initialising it";
+    else if (seg.magic != kMagic || seg.version != kLayoutVersion)
+      problem = "layout version differs";
     else if (seg.nominal_bitrate != options_.rates.nominal)
       problem = "bitrate " + std::to_string(options_.rates.nominal) + " but the bus runs at " +
                 std::to_string(seg.nominal_bitrate);
@@ -160,8 +168,8 @@ VirtualBusPort::VirtualBusPort(const std::string& bus_name, const VirtualBusOpti
   if (node_ < 0) {
     munmap(segment_, sizeof(VirtualBusSegment));
     segment_ = nullptr;
-    throw std::runtime_error("virtual CAN bus '" + bus_name + "': all " + std::to_string(kMaxNodes) +
-                             " node slots are in use");
+    throw std::runtime_error("virtual CAN bus '" + bus_name + "': all " +
+                             std::to_string(kMaxNodes) + " node slots are in use");
   }
   token_ = (static_cast<std::uint64_t>(pid) << 8) | static_cast<std::uint64_t>(node_ + 1);
   read_pos_ = seg.write_pos.load(std::memory_order_acquire);
@@ -176,7 +184,9 @@ VirtualBusPort::~VirtualBusPort() {
   munmap(segment_, sizeof(VirtualBusSegment));
 }
 
-void VirtualBusPort::unlink(const std::string& bus_name) { shm_unlink(shmName(bus_name).c_str()); }
+void VirtualBusPort::unlink(const std::string& bus_name) {
+  shm_unlink(shmName(bus_name).c_str());
+}
 
 SendStatus VirtualBusPort::send(const Frame& frame) {
   if (!isTransmittable(frame) || (frame.fd && !options_.fd)) return SendStatus::kInvalidFrame;
@@ -197,7 +207,9 @@ SendStatus VirtualBusPort::send(const Frame& frame) {
   return SendStatus::kOk;
 }
 
-void VirtualBusPort::pump() { arbitrate(clock_->nowNs()); }
+void VirtualBusPort::pump() {
+  arbitrate(clock_->nowNs());
+}
 
 void VirtualBusPort::arbitrate(std::int64_t now) {
   auto& seg = *segment_;
@@ -209,7 +221,8 @@ void VirtualBusPort::arbitrate(std::int64_t now) {
     if (wall - since < 200 * kNsPerMs) return;
     const auto holder_pid = static_cast<pid_t>(free_token >> 8);
     if (holder_pid == getpid() || kill(holder_pid, 0) == 0 || errno != ESRCH) return;
-    if (!seg.arbiter_token.compare_exchange_strong(free_token, token_, std::memory_order_acquire)) return;
+    if (!seg.arbiter_token.compare_exchange_strong(free_token, token_, std::memory_order_acquire))
+      return;
   }
   seg.arbiter_since_wall_ns.store(wallNs(), std::memory_order_relaxed);
   const BitRates rates{seg.nominal_bitrate, seg.data_bitrate};
@@ -291,7 +304,7 @@ bool VirtualBusPort::receive(Frame& frame) {
     const std::int32_t sender = slot.sender;
     std::atomic_thread_fence(std::memory_order_acquire);
     if (slot.seq.load(std::memory_order_relaxed) != seq1) continue;  // torn: re-read
-    if (end > now) return false;  // still on the wire
+    if (end > now) return false;                                     // still on the wire
     ++read_pos_;
     if (sender == node_ && !options_.receive_own) continue;
     if (copy.fd && !options_.fd) continue;
@@ -301,8 +314,12 @@ bool VirtualBusPort::receive(Frame& frame) {
   }
 }
 
-std::int64_t VirtualBusPort::busyNs() const { return segment_->busy_ns.load(std::memory_order_relaxed); }
-std::uint64_t VirtualBusPort::framesOnWire() const { return segment_->frames.load(std::memory_order_relaxed); }
+std::int64_t VirtualBusPort::busyNs() const {
+  return segment_->busy_ns.load(std::memory_order_relaxed);
+}
+std::uint64_t VirtualBusPort::framesOnWire() const {
+  return segment_->frames.load(std::memory_order_relaxed);
+}
 
 BusLoadMeter::BusLoadMeter(const VirtualBusPort& port)
     : port_(port), start_time_(port.nowNs()), start_busy_(port.busyNs()) {}
@@ -310,8 +327,9 @@ BusLoadMeter::BusLoadMeter(const VirtualBusPort& port)
 double BusLoadMeter::sample() {
   const std::int64_t now = port_.nowNs();
   const std::int64_t busy = port_.busyNs();
-  const double load =
-      now > start_time_ ? static_cast<double>(busy - start_busy_) / static_cast<double>(now - start_time_) : 0.0;
+  const double load = now > start_time_ ? static_cast<double>(busy - start_busy_) /
+                                              static_cast<double>(now - start_time_)
+                                        : 0.0;
   start_time_ = now;
   start_busy_ = busy;
   return load;

@@ -24,10 +24,10 @@ namespace ius::can {
 struct VirtualBusSegment;
 
 struct VirtualBusOptions {
-  BitRates rates;                       // every attached port must agree
-  bool fd = false;                      // accept CAN FD frames
-  bool receive_own = false;             // also deliver our own frames back (like RECV_OWN_MSGS)
-  const Clock* clock = nullptr;         // default: CLOCK_MONOTONIC
+  BitRates rates;                // every attached port must agree
+  bool fd = false;               // accept CAN FD frames
+  bool receive_own = false;      // also deliver our own frames back (like RECV_OWN_MSGS)
+  const Clock* clock = nullptr;  // default: CLOCK_MONOTONIC
 };
 
 class VirtualBusPort final : public Port {

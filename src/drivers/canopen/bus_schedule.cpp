@@ -15,12 +15,13 @@ double wireUs(std::uint8_t len, bool fd_frame, const can::BitRates& rates) {
 
 std::string BusTraffic::describe() const {
   char text[512];
-  std::snprintf(text, sizeof text,
-                "bus '%s' (%u bit/s%s%s): %.1f us per %.1f us cycle = %.1f%% (%.0f nominal bit times: "
-                "SYNC %.1f us, %d drive(s) PDOs %.1f us, F/T %.1f us, heartbeats %.1f us)",
-                bus.c_str(), rates.nominal, fd ? ", CAN FD data " : "",
-                fd ? std::to_string(rates.data).c_str() : "", busy_us, cycle_us, load_pct, nominal_bits,
-                sync_us, drives, drive_pdo_us, ft_us, heartbeat_us);
+  std::snprintf(
+      text, sizeof text,
+      "bus '%s' (%u bit/s%s%s): %.1f us per %.1f us cycle = %.1f%% (%.0f nominal bit times: "
+      "SYNC %.1f us, %d drive(s) PDOs %.1f us, F/T %.1f us, heartbeats %.1f us)",
+      bus.c_str(), rates.nominal, fd ? ", CAN FD data " : "",
+      fd ? std::to_string(rates.data).c_str() : "", busy_us, cycle_us, load_pct, nominal_bits,
+      sync_us, drives, drive_pdo_us, ft_us, heartbeat_us);
   return text;
 }
 
@@ -40,16 +41,19 @@ BusSchedule computeBusSchedule(const board::Board& board, const ScheduleOptions&
     for (auto& t : schedule.buses) {
       if (t.bus == name) return t;
     }
-    throw std::invalid_argument(std::string(who) + " names bus '" + name + "', which the board does not define");
+    throw std::invalid_argument(std::string(who) + " names bus '" + name +
+                                "', which the board does not define");
   };
   for (const auto& drive : board.drives) {
     BusTraffic& t = find(drive.bus, ("drive for joint '" + drive.joint + "'").c_str());
     const PdoLayout layout = pdoLayout(t.fd);
     ++t.drives;
-    t.drive_pdo_us += wireUs(layout.rpdo1_bytes, t.fd, t.rates) + wireUs(layout.tpdo1_bytes, t.fd, t.rates);
+    t.drive_pdo_us +=
+        wireUs(layout.rpdo1_bytes, t.fd, t.rates) + wireUs(layout.tpdo1_bytes, t.fd, t.rates);
     if (layout.tpdo2_bytes > 0) t.drive_pdo_us += wireUs(layout.tpdo2_bytes, t.fd, t.rates);
     // One heartbeat (1 byte, classical) per producer period.
-    t.heartbeat_us += wireUs(1, false, t.rates) * (cycle_us / (options.heartbeat_period_ms * 1000.0));
+    t.heartbeat_us +=
+        wireUs(1, false, t.rates) * (cycle_us / (options.heartbeat_period_ms * 1000.0));
   }
   if (board.ft) {
     BusTraffic& t = find(board.ft->bus, "the F/T sensor");
@@ -81,8 +85,9 @@ void requireFeasibleSchedule(const BusSchedule& schedule, double limit) {
     }
   }
   if (!message.empty()) {
-    throw BusOverloadError("CAN bus schedule refused: " + message +
-                           ". Spread the drives over more buses, use CAN FD, or lower control.rate_hz");
+    throw BusOverloadError(
+        "CAN bus schedule refused: " + message +
+        ". Spread the drives over more buses, use CAN FD, or lower control.rate_hz");
   }
 }
 

@@ -30,7 +30,8 @@ inline constexpr std::uint16_t kFaultReset = 0x80;
 }  // namespace controlword
 
 DriveState decodeStatusword(std::uint16_t statusword);
-// The statusword a device in `state` reports (bit 4 voltage enabled, bit 9 remote as a drive would).
+// The statusword a device in `state` reports (bit 4 voltage enabled, bit 9 remote as a drive
+// would).
 std::uint16_t statuswordFor(DriveState state);
 const char* driveStateName(DriveState state);
 

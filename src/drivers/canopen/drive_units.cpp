@@ -38,7 +38,8 @@ std::int16_t DriveUnits::torquePermille(double joint_torque_nm, bool* clamped) c
 }
 
 std::int32_t DriveUnits::positionCounts(double rad) const {
-  return static_cast<std::int32_t>(std::llround(direction * rad * gear_ratio / kTwoPi * encoder_counts_per_rev));
+  return static_cast<std::int32_t>(
+      std::llround(direction * rad * gear_ratio / kTwoPi * encoder_counts_per_rev));
 }
 
 std::int32_t DriveUnits::velocityCounts(double rad_per_s) const {

@@ -7,10 +7,10 @@
 namespace ius::canopen {
 
 struct DriveUnits {
-  double gear_ratio = 1.0;              // motor revolutions per joint revolution
-  double encoder_counts_per_rev = 1.0;  // per motor revolution
-  double rated_torque_mnm = 1000.0;     // motor side
-  int direction = 1;                    // drive sign relative to the joint axis
+  double gear_ratio = 1.0;                  // motor revolutions per joint revolution
+  double encoder_counts_per_rev = 1.0;      // per motor revolution
+  double rated_torque_mnm = 1000.0;         // motor side
+  int direction = 1;                        // drive sign relative to the joint axis
   std::int16_t max_torque_permille = 3000;  // command clamp (like 0x6072)
 
   double positionRad(std::int32_t counts) const;

@@ -10,21 +10,27 @@ namespace ius::canopen {
 
 const char* masterEventName(MasterEvent event) {
   switch (event) {
-    case MasterEvent::kHeartbeatLost: return "heartbeat lost";
-    case MasterEvent::kNodeStateChanged: return "node state changed";
-    case MasterEvent::kEmergency: return "emergency";
-    case MasterEvent::kDriveFault: return "drive fault";
-    case MasterEvent::kFeedbackLost: return "feedback lost";
-    case MasterEvent::kBusOff: return "bus off";
+    case MasterEvent::kHeartbeatLost:
+      return "heartbeat lost";
+    case MasterEvent::kNodeStateChanged:
+      return "node state changed";
+    case MasterEvent::kEmergency:
+      return "emergency";
+    case MasterEvent::kDriveFault:
+      return "drive fault";
+    case MasterEvent::kFeedbackLost:
+      return "feedback lost";
+    case MasterEvent::kBusOff:
+      return "bus off";
   }
   return "unknown";
 }
 
 Master::Master(can::Port& port, const MasterConfig& config) : port_(port), config_(config) {
   if (config.drive_count < 1 || config.drive_count > kMaxDrivesPerBus) {
-    throw std::invalid_argument("CANopen master on '" + std::string(port.name()) + "': drive_count = " +
-                                std::to_string(config.drive_count) + ": expected 1.." +
-                                std::to_string(kMaxDrivesPerBus));
+    throw std::invalid_argument("CANopen master on '" + std::string(port.name()) +
+                                "': drive_count = " + std::to_string(config.drive_count) +
+                                ": expected 1.." + std::to_string(kMaxDrivesPerBus));
   }
   if (config.fd && !port.fdEnabled()) {
     throw std::invalid_argument("CANopen master on '" + std::string(port.name()) +
@@ -33,12 +39,19 @@ Master::Master(can::Port& port, const MasterConfig& config) : port_(port), confi
   node_to_drive_.fill(-1);
   for (int i = 0; i < config.drive_count; ++i) {
     const auto& d = config.drives[i];
-    const std::string where = "CANopen master on '" + std::string(port.name()) + "': drive " + std::to_string(i);
-    if (d.node_id < 1 || d.node_id > 127) throw std::invalid_argument(where + ": node_id = " + std::to_string(d.node_id) + ": expected 1..127");
-    if (node_to_drive_[d.node_id] >= 0) throw std::invalid_argument(where + ": node_id " + std::to_string(d.node_id) + " is used twice");
-    if (!(d.units.gear_ratio > 0) || !(d.units.encoder_counts_per_rev > 0) || !(d.units.rated_torque_mnm > 0) ||
-        (d.units.direction != 1 && d.units.direction != -1)) {
-      throw std::invalid_argument(where + ": units need gear_ratio, encoder_counts_per_rev, rated_torque_mnm > 0 and direction +-1");
+    const std::string where =
+        "CANopen master on '" + std::string(port.name()) + "': drive " + std::to_string(i);
+    if (d.node_id < 1 || d.node_id > 127)
+      throw std::invalid_argument(where + ": node_id = " + std::to_string(d.node_id) +
+                                  ": expected 1..127");
+    if (node_to_drive_[d.node_id] >= 0)
+      throw std::invalid_argument(where + ": node_id " + std::to_string(d.node_id) +
+                                  " is used twice");
+    if (!(d.units.gear_ratio > 0) || !(d.units.encoder_counts_per_rev > 0) ||
+        !(d.units.rated_torque_mnm > 0) || (d.units.direction != 1 && d.units.direction != -1)) {
+      throw std::invalid_argument(where +
+                                  ": units need gear_ratio, encoder_counts_per_rev, "
+                                  "rated_torque_mnm > 0 and direction +-1");
     }
     node_to_drive_[d.node_id] = static_cast<std::int8_t>(i);
     nodes_[i].config = d;
@@ -88,8 +101,10 @@ void Master::dispatch(const can::Frame& frame, std::int64_t now_ns) {
   const std::uint32_t node_id = id & 0x7F;
   const int drive = node_id < 128 ? node_to_drive_[node_id] : -1;
   if (drive < 0 || id == kSyncId) {
-    if (listener_) listener_(listener_user_, frame, now_ns);
-    else if (id != kSyncId) ++stats_.unexpected_frames;
+    if (listener_)
+      listener_(listener_user_, frame, now_ns);
+    else if (id != kSyncId)
+      ++stats_.unexpected_frames;
     return;
   }
   Node& node = nodes_[drive];
@@ -110,7 +125,8 @@ void Master::dispatch(const can::Frame& frame, std::int64_t now_ns) {
     for (int i = 0; i < 5; ++i) node.emcy.manufacturer[i] = frame.size() > 3 + i ? d[3 + i] : 0;
     node.emcy.time_ns = now_ns;
     ++node.emcy.count;
-    if (node.emcy.error_code != 0) raise(MasterEvent::kEmergency, drive, node.emcy.error_code, now_ns);
+    if (node.emcy.error_code != 0)
+      raise(MasterEvent::kEmergency, drive, node.emcy.error_code, now_ns);
   } else if (function == kTpdoBase[0]) {
     if (unpackTpdo1(frame, config_.fd, node.sample)) {
       node.tpdo1_seen = true;
@@ -159,7 +175,8 @@ bool Master::stepStartup(int i, std::int64_t now) {
     }
     case Phase::kWaitBoot:
       if (!node.booted && now - node.nmt_sent_ns >= config_.nmt_retry_ns) {
-        const std::uint8_t nmt[2] = {static_cast<std::uint8_t>(NmtCommand::kResetCommunication), id};
+        const std::uint8_t nmt[2] = {static_cast<std::uint8_t>(NmtCommand::kResetCommunication),
+                                     id};
         send(can::makeFrame(kNmtId, nmt));
         node.nmt_sent_ns = now;
       }
@@ -168,7 +185,8 @@ bool Master::stepStartup(int i, std::int64_t now) {
         node.sdo_sent = false;
         enter(Phase::kConfigure);
       } else if (now - node.phase_since_ns > config_.boot_timeout_ns) {
-        fail(i, "no boot-up message (0x%03X) within %.0f ms of NMT reset communication", kHeartbeatBase + id, since_ms);
+        fail(i, "no boot-up message (0x%03X) within %.0f ms of NMT reset communication",
+             kHeartbeatBase + id, since_ms);
         return false;
       }
       return true;
@@ -194,13 +212,14 @@ bool Master::stepStartup(int i, std::int64_t now) {
         return true;
       }
       if (s == SdoStatus::kTimedOut) {
-        fail(i, "SDO download 0x%04X:%02X = 0x%X got no answer within %.0f ms (%d attempts)", w.index, w.sub,
-             w.value, config_.sdo_timeout_ns / 1e6, config_.sdo_retries + 1);
+        fail(i, "SDO download 0x%04X:%02X = 0x%X got no answer within %.0f ms (%d attempts)",
+             w.index, w.sub, w.value, config_.sdo_timeout_ns / 1e6, config_.sdo_retries + 1);
         return false;
       }
       node.sdo_sent = false;
       node.retries = 0;
-      if (++node.write_index >= node.writes.count) enter(config_.verify_rated_torque ? Phase::kVerifyRated : Phase::kStart);
+      if (++node.write_index >= node.writes.count)
+        enter(config_.verify_rated_torque ? Phase::kVerifyRated : Phase::kStart);
       return true;
     }
     case Phase::kVerifyRated: {
@@ -251,7 +270,9 @@ bool Master::stepStartup(int i, std::int64_t now) {
         node.last_heartbeat_ns = now;  // the consumer starts now
         enter(Phase::kDone);
       } else if (now - node.phase_since_ns > config_.boot_timeout_ns) {
-        fail(i, "heartbeat did not report operational (0x05) within %.0f ms of NMT start (last state 0x%02X)",
+        fail(i,
+             "heartbeat did not report operational (0x05) within %.0f ms of NMT start (last state "
+             "0x%02X)",
              since_ms, static_cast<unsigned>(node.nmt));
         return false;
       }
@@ -305,7 +326,8 @@ void Master::processInputs(std::int64_t now_ns) {
       fb.state = decodeStatusword(node.sample.statusword);
       node.tpdo1_seen = false;
     }
-    const bool faulted = fb.state == DriveState::kFault || fb.state == DriveState::kFaultReactionActive;
+    const bool faulted =
+        fb.state == DriveState::kFault || fb.state == DriveState::kFaultReactionActive;
     if (faulted && !node.fault_event) {
       node.fault_event = true;
       raise(MasterEvent::kDriveFault, i, node.sample.statusword, now_ns);
@@ -315,18 +337,23 @@ void Master::processInputs(std::int64_t now_ns) {
     if (node.phase == Phase::kDone && !node.heartbeat_lost &&
         now_ns - node.last_heartbeat_ns > config_.heartbeat_timeout_ns) {
       node.heartbeat_lost = true;
-      raise(MasterEvent::kHeartbeatLost, i, static_cast<std::uint32_t>((now_ns - node.last_heartbeat_ns) / 1000), now_ns);
+      raise(MasterEvent::kHeartbeatLost, i,
+            static_cast<std::uint32_t>((now_ns - node.last_heartbeat_ns) / 1000), now_ns);
     }
   }
 }
 
-void Master::setTorque(int drive, double joint_torque_nm) { nodes_[drive].torque_request_nm = joint_torque_nm; }
+void Master::setTorque(int drive, double joint_torque_nm) {
+  nodes_[drive].torque_request_nm = joint_torque_nm;
+}
 
 void Master::setGoal(DriveGoal goal) {
   for (int i = 0; i < config_.drive_count; ++i) nodes_[i].goal = goal;
 }
 
-void Master::setGoal(int drive, DriveGoal goal) { nodes_[drive].goal = goal; }
+void Master::setGoal(int drive, DriveGoal goal) {
+  nodes_[drive].goal = goal;
+}
 
 void Master::requestFaultReset(int drive) {
   for (int i = 0; i < config_.drive_count; ++i) {
@@ -338,13 +365,17 @@ void Master::sendOutputs(std::int64_t /*now_ns*/) {
   for (int i = 0; i < config_.drive_count; ++i) {
     Node& node = nodes_[i];
     const DriveState state = node.feedback.state;
-    if (node.fault_reset && state != DriveState::kFault && state != DriveState::kFaultReactionActive &&
+    if (node.fault_reset && state != DriveState::kFault &&
+        state != DriveState::kFaultReactionActive &&
         node.command.controlword != controlword::kFaultReset) {
       node.fault_reset = false;  // the reset took (or there was nothing to reset)
     }
-    node.command.controlword = nextControlword(state, node.goal, node.fault_reset, node.command.controlword);
-    const bool torque_allowed = state == DriveState::kOperationEnabled && node.goal == DriveGoal::kOperationEnabled;
-    node.command.target_torque = torque_allowed ? node.config.units.torquePermille(node.torque_request_nm) : 0;
+    node.command.controlword =
+        nextControlword(state, node.goal, node.fault_reset, node.command.controlword);
+    const bool torque_allowed =
+        state == DriveState::kOperationEnabled && node.goal == DriveGoal::kOperationEnabled;
+    node.command.target_torque =
+        torque_allowed ? node.config.units.torquePermille(node.torque_request_nm) : 0;
     send(packRpdo1(node.config.node_id, node.command, config_.fd));
   }
   send(can::makeFrame(kSyncId, {}));

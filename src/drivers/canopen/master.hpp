@@ -38,8 +38,8 @@ struct MasterConfig {
   std::uint16_t heartbeat_producer_ms = 10;
   std::int64_t heartbeat_timeout_ns = 45'000'000;  // 4 producer periods lost in a row
   std::int64_t sdo_timeout_ns = 50'000'000;
-  int sdo_retries = 3;                              // resends after a timeout (writes are idempotent)
-  std::int64_t nmt_retry_ns = 100'000'000;          // NMT reset/start resent until the node answers
+  int sdo_retries = 3;                      // resends after a timeout (writes are idempotent)
+  std::int64_t nmt_retry_ns = 100'000'000;  // NMT reset/start resent until the node answers
   std::int64_t boot_timeout_ns = 1'000'000'000;
   std::uint32_t feedback_missed_max = 20;  // consecutive cycles without TPDO1 -> kFeedbackLost
   bool verify_rated_torque = true;
@@ -130,7 +130,15 @@ class Master {
   const MasterConfig& config() const { return config_; }
 
  private:
-  enum class Phase : std::uint8_t { kReset, kWaitBoot, kConfigure, kVerifyRated, kStart, kWaitOperational, kDone };
+  enum class Phase : std::uint8_t {
+    kReset,
+    kWaitBoot,
+    kConfigure,
+    kVerifyRated,
+    kStart,
+    kWaitOperational,
+    kDone
+  };
 
   struct Node {
     MasterDriveConfig config;

@@ -18,8 +18,8 @@ ConfigSequence configurationWrites(std::uint8_t node, bool fd, std::uint16_t hea
     seq.writes[seq.count++] = SdoWrite{index, sub, value, size};
   };
   // Each PDO: disable, clear the mapping, write entries, set the count, synchronous, enable.
-  auto pdo = [&](std::uint16_t comm, std::uint16_t map, std::uint32_t cob, const std::uint32_t* entries,
-                 int n) {
+  auto pdo = [&](std::uint16_t comm, std::uint16_t map, std::uint32_t cob,
+                 const std::uint32_t* entries, int n) {
     add(comm, 1, cob | kPdoDisabledBit, 4);
     if (n == 0) return;  // stays disabled
     add(map, 0, 0, 1);
@@ -29,10 +29,12 @@ ConfigSequence configurationWrites(std::uint8_t node, bool fd, std::uint16_t hea
     add(comm, 1, cob, 4);
   };
   const std::uint32_t rpdo1[] = {mapEntry(kControlword, 0, 16), mapEntry(kTargetTorque, 0, 16)};
-  const std::uint32_t tpdo1_classic[] = {mapEntry(kStatusword, 0, 16), mapEntry(kPositionActual, 0, 32),
+  const std::uint32_t tpdo1_classic[] = {mapEntry(kStatusword, 0, 16),
+                                         mapEntry(kPositionActual, 0, 32),
                                          mapEntry(kTorqueActual, 0, 16)};
   const std::uint32_t tpdo1_fd[] = {mapEntry(kStatusword, 0, 16), mapEntry(kPositionActual, 0, 32),
-                                    mapEntry(kVelocityActual, 0, 32), mapEntry(kTorqueActual, 0, 16)};
+                                    mapEntry(kVelocityActual, 0, 32),
+                                    mapEntry(kTorqueActual, 0, 16)};
   const std::uint32_t tpdo2[] = {mapEntry(kVelocityActual, 0, 32)};
   pdo(kRpdoComm, kRpdoMap, kRpdoBase[0] + node, rpdo1, 2);
   if (fd) {

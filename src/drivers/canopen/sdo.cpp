@@ -23,7 +23,8 @@ can::Frame sdoUploadRequest(std::uint8_t node, std::uint16_t index, std::uint8_t
   return sdoFrame(kSdoRxBase + node, 0x40, index, sub, 0);
 }
 
-can::Frame sdoAbort(std::uint32_t cob_id, std::uint16_t index, std::uint8_t sub, std::uint32_t code) {
+can::Frame sdoAbort(std::uint32_t cob_id, std::uint16_t index, std::uint8_t sub,
+                    std::uint32_t code) {
   return sdoFrame(cob_id, 0x80, index, sub, code);
 }
 
@@ -61,7 +62,9 @@ can::Frame SdoClient::startUpload(std::uint16_t index, std::uint8_t sub, std::in
 }
 
 bool SdoClient::onFrame(const can::Frame& frame) {
-  if (frame.isExtended() || frame.isRemote() || frame.id() != kSdoTxBase + node_ || frame.size() != 8) return false;
+  if (frame.isExtended() || frame.isRemote() || frame.id() != kSdoTxBase + node_ ||
+      frame.size() != 8)
+    return false;
   if (status_ != SdoStatus::kBusy) return true;  // a late answer to a finished transfer
   const std::uint8_t* d = frame.data();
   const std::uint8_t cmd = d[0];

@@ -13,7 +13,8 @@ namespace ius::canopen {
 can::Frame sdoDownloadRequest(std::uint8_t node, std::uint16_t index, std::uint8_t sub,
                               std::uint32_t value, std::uint8_t size);
 can::Frame sdoUploadRequest(std::uint8_t node, std::uint16_t index, std::uint8_t sub);
-can::Frame sdoAbort(std::uint32_t cob_id, std::uint16_t index, std::uint8_t sub, std::uint32_t code);
+can::Frame sdoAbort(std::uint32_t cob_id, std::uint16_t index, std::uint8_t sub,
+                    std::uint32_t code);
 // Server -> client responses.
 can::Frame sdoDownloadResponse(std::uint8_t node, std::uint16_t index, std::uint8_t sub);
 can::Frame sdoUploadResponse(std::uint8_t node, std::uint16_t index, std::uint8_t sub,

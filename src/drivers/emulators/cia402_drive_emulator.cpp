@@ -13,8 +13,8 @@ Cia402DriveEmulator::Cia402DriveEmulator(can::Port& port, const DriveEmulatorCon
   reset(false);
 }
 
-void Cia402DriveEmulator::add(std::uint16_t index, std::uint8_t sub, std::uint8_t size, Access access,
-                              bool mappable, std::uint32_t value) {
+void Cia402DriveEmulator::add(std::uint16_t index, std::uint8_t sub, std::uint8_t size,
+                              Access access, bool mappable, std::uint32_t value) {
   entries_[entry_count_++] = Entry{index, sub, size, access, mappable, value};
 }
 
@@ -37,7 +37,8 @@ void Cia402DriveEmulator::reset(bool communication_only) {
   add(kRpdoMap, 0, 1, kRw, false, 0);
   for (std::uint8_t s = 1; s <= 8; ++s) add(kRpdoMap, s, 4, kRw, false, 0);
   for (int p = 0; p < 2; ++p) {
-    const auto comm = static_cast<std::uint16_t>(kTpdoComm + p), map = static_cast<std::uint16_t>(kTpdoMap + p);
+    const auto comm = static_cast<std::uint16_t>(kTpdoComm + p),
+               map = static_cast<std::uint16_t>(kTpdoMap + p);
     add(comm, 0, 1, kRo, false, 2);
     add(comm, 1, 4, kRw, false, kTpdoBase[p] + config_.node_id + kPdoDisabledBit);
     add(comm, 2, 1, kRw, false, 0xFF);
@@ -103,7 +104,8 @@ void Cia402DriveEmulator::powerCycle(std::int64_t now_ns) {
   next_heartbeat_ns_ = now_ns;
 }
 
-void Cia402DriveEmulator::setFeedback(std::int32_t position, std::int32_t velocity, std::int16_t torque) {
+void Cia402DriveEmulator::setFeedback(std::int32_t position, std::int32_t velocity,
+                                      std::int16_t torque) {
   set(kPositionActual, 0, static_cast<std::uint32_t>(position));
   set(kVelocityActual, 0, static_cast<std::uint32_t>(velocity));
   set(kTorqueActual, 0, static_cast<std::uint16_t>(torque));
@@ -128,7 +130,8 @@ void Cia402DriveEmulator::raiseFault(std::uint16_t code) {
   send(can::makeFrame(kEmcyBase + config_.node_id, emcy));
 }
 
-void Cia402DriveEmulator::abortNextAccess(std::uint16_t index, std::uint8_t sub, std::uint32_t code) {
+void Cia402DriveEmulator::abortNextAccess(std::uint16_t index, std::uint8_t sub,
+                                          std::uint32_t code) {
   abort_index_ = index;
   abort_sub_ = sub;
   abort_code_ = code;
@@ -141,16 +144,20 @@ void Cia402DriveEmulator::poll(std::int64_t now_ns) {
     send(can::makeFrame(kHeartbeatBase + config_.node_id, boot));
     nmt_ = NmtState::kPreOperational;
     next_heartbeat_ns_ = now_ns;
-    if (state_ == DriveState::kNotReadyToSwitchOn) state_ = DriveState::kSwitchOnDisabled;  // self-test passed
+    if (state_ == DriveState::kNotReadyToSwitchOn)
+      state_ = DriveState::kSwitchOnDisabled;  // self-test passed
     syncStatusword();
   }
   can::Frame frame;
   for (int n = 0; n < 256 && port_.receive(frame); ++n) {
     if (frame.isError() || frame.isExtended() || frame.isRemote()) continue;
     const std::uint32_t id = frame.id();
-    if (id == kNmtId) onNmt(frame, now_ns);
-    else if (id == kSyncId) onSync();
-    else if (id == kSdoRxBase + config_.node_id) onSdo(frame);
+    if (id == kNmtId)
+      onNmt(frame, now_ns);
+    else if (id == kSyncId)
+      onSync();
+    else if (id == kSdoRxBase + config_.node_id)
+      onSdo(frame);
     else if (nmt_ == NmtState::kOperational && id == (get(kRpdoComm, 1) & 0x7FF) &&
              !(get(kRpdoComm, 1) & kPdoDisabledBit)) {
       std::memcpy(rpdo_data_.data(), frame.data(), frame.size());
@@ -169,16 +176,28 @@ void Cia402DriveEmulator::poll(std::int64_t now_ns) {
 void Cia402DriveEmulator::onNmt(const can::Frame& frame, std::int64_t now_ns) {
   if (frame.size() < 2 || (frame.data()[1] != 0 && frame.data()[1] != config_.node_id)) return;
   switch (static_cast<NmtCommand>(frame.data()[0])) {
-    case NmtCommand::kStart: nmt_ = NmtState::kOperational; break;
-    case NmtCommand::kStop: nmt_ = NmtState::kStopped; break;
-    case NmtCommand::kPreOperational: nmt_ = NmtState::kPreOperational; break;
-    case NmtCommand::kResetNode: powerCycle(now_ns); break;
-    case NmtCommand::kResetCommunication: reset(true); next_heartbeat_ns_ = now_ns; break;
+    case NmtCommand::kStart:
+      nmt_ = NmtState::kOperational;
+      break;
+    case NmtCommand::kStop:
+      nmt_ = NmtState::kStopped;
+      break;
+    case NmtCommand::kPreOperational:
+      nmt_ = NmtState::kPreOperational;
+      break;
+    case NmtCommand::kResetNode:
+      powerCycle(now_ns);
+      break;
+    case NmtCommand::kResetCommunication:
+      reset(true);
+      next_heartbeat_ns_ = now_ns;
+      break;
   }
 }
 
 std::uint32_t Cia402DriveEmulator::checkWrite(Entry& e, std::uint32_t value) {
-  const bool is_map = (e.index >= kRpdoMap && e.index < kRpdoMap + 4) || (e.index >= kTpdoMap && e.index < kTpdoMap + 4);
+  const bool is_map = (e.index >= kRpdoMap && e.index < kRpdoMap + 4) ||
+                      (e.index >= kTpdoMap && e.index < kTpdoMap + 4);
   if (is_map) {
     const std::uint16_t comm = static_cast<std::uint16_t>(e.index - 0x200);
     if (!(get(comm, 1) & kPdoDisabledBit)) return abort::kDeviceState;  // map only a disabled PDO
@@ -188,7 +207,8 @@ std::uint32_t Cia402DriveEmulator::checkWrite(Entry& e, std::uint32_t value) {
     for (std::uint8_t s = 1; s <= value; ++s) {
       const std::uint32_t m = get(e.index, s);
       Entry* target = find(static_cast<std::uint16_t>(m >> 16), static_cast<std::uint8_t>(m >> 8));
-      if (!target || !target->mappable || target->size * 8 != (m & 0xFF)) return abort::kNotMappable;
+      if (!target || !target->mappable || target->size * 8 != (m & 0xFF))
+        return abort::kNotMappable;
       bits += m & 0xFF;
     }
     if (bits > (config_.fd ? 512u : 64u)) return abort::kPdoTooLong;
@@ -233,7 +253,8 @@ void Cia402DriveEmulator::onSdo(const can::Frame& frame) {
     abortWith(abort::kBadCommand);
     return;
   }
-  const std::uint8_t size = (cmd & 0x01) ? static_cast<std::uint8_t>(4 - ((cmd >> 2) & 0x03)) : e->size;
+  const std::uint8_t size =
+      (cmd & 0x01) ? static_cast<std::uint8_t>(4 - ((cmd >> 2) & 0x03)) : e->size;
   if (e->access == kRo) {
     abortWith(abort::kReadOnly);
     return;
@@ -274,7 +295,8 @@ void Cia402DriveEmulator::onSync() {
       const std::uint32_t m = get(kRpdoMap, s);
       const std::uint32_t bytes = (m & 0xFF) / 8;
       std::uint32_t value = 0;
-      for (std::uint32_t b = 0; b < bytes; ++b) value |= static_cast<std::uint32_t>(rpdo_data_[offset + b]) << (8 * b);
+      for (std::uint32_t b = 0; b < bytes; ++b)
+        value |= static_cast<std::uint32_t>(rpdo_data_[offset + b]) << (8 * b);
       offset += bytes;
       const auto index = static_cast<std::uint16_t>(m >> 16);
       if (index == kControlword) {
@@ -291,7 +313,8 @@ void Cia402DriveEmulator::onSync() {
 }
 
 void Cia402DriveEmulator::sendTpdo(int pdo) {
-  const auto comm = static_cast<std::uint16_t>(kTpdoComm + pdo), map = static_cast<std::uint16_t>(kTpdoMap + pdo);
+  const auto comm = static_cast<std::uint16_t>(kTpdoComm + pdo),
+             map = static_cast<std::uint16_t>(kTpdoMap + pdo);
   const std::uint32_t cob = get(comm, 1);
   if (cob & kPdoDisabledBit) return;
   const std::uint32_t type = get(comm, 2);
@@ -302,8 +325,10 @@ void Cia402DriveEmulator::sendTpdo(int pdo) {
   for (std::uint8_t s = 1; s <= count; ++s) {
     const std::uint32_t m = get(map, s);
     const std::uint32_t bytes = (m & 0xFF) / 8;
-    const std::uint32_t value = get(static_cast<std::uint16_t>(m >> 16), static_cast<std::uint8_t>(m >> 8));
-    for (std::uint32_t b = 0; b < bytes; ++b) data[offset + b] = static_cast<std::uint8_t>(value >> (8 * b));
+    const std::uint32_t value =
+        get(static_cast<std::uint16_t>(m >> 16), static_cast<std::uint8_t>(m >> 8));
+    for (std::uint32_t b = 0; b < bytes; ++b)
+      data[offset + b] = static_cast<std::uint8_t>(value >> (8 * b));
     offset += bytes;
   }
   const std::span<const std::uint8_t> payload(data, offset);

@@ -17,20 +17,22 @@ namespace ius::emulators {
 
 struct DriveEmulatorConfig {
   std::uint8_t node_id = 1;
-  std::uint32_t rated_torque_mnm = 1000;   // 0x6076
+  std::uint32_t rated_torque_mnm = 1000;     // 0x6076
   std::uint16_t max_torque_permille = 3000;  // 0x6072
-  bool fd = false;  // send PDOs as CAN FD frames (bit-rate switch)
+  bool fd = false;                           // send PDOs as CAN FD frames (bit-rate switch)
 };
 
 class Cia402DriveEmulator {
  public:
   Cia402DriveEmulator(can::Port& port, const DriveEmulatorConfig& config);
 
-  // Handles received frames and produces heartbeats. Call often (at least every 100 us of bus time).
+  // Handles received frames and produces heartbeats. Call often (at least every 100 us of bus
+  // time).
   void poll(std::int64_t now_ns);
 
   // Plant side.
-  void setFeedback(std::int32_t position_counts, std::int32_t velocity_counts_per_s, std::int16_t torque_permille);
+  void setFeedback(std::int32_t position_counts, std::int32_t velocity_counts_per_s,
+                   std::int16_t torque_permille);
   // The torque the drive applies: the target torque 0x6071 clamped to 0x6072 while operation is
   // enabled, else 0 (quick stop, disabled and fault all remove the torque command).
   std::int16_t appliedTorquePermille() const;
@@ -39,10 +41,10 @@ class Cia402DriveEmulator {
   std::uint16_t controlword() const { return controlword_; }
 
   // Faults the simulator or a test can raise.
-  void raiseFault(std::uint16_t emcy_error_code);            // fault reaction, then fault; EMCY sent
+  void raiseFault(std::uint16_t emcy_error_code);  // fault reaction, then fault; EMCY sent
   void abortNextAccess(std::uint16_t index, std::uint8_t sub, std::uint32_t code);  // one SDO abort
-  void setSilent(bool silent) { silent_ = silent; }           // sends nothing (a dead node)
-  void powerCycle(std::int64_t now_ns);                       // reboot: boot-up, pre-operational
+  void setSilent(bool silent) { silent_ = silent; }  // sends nothing (a dead node)
+  void powerCycle(std::int64_t now_ns);              // reboot: boot-up, pre-operational
 
   std::uint64_t syncsSeen() const { return syncs_; }
   std::uint64_t rpdosApplied() const { return rpdos_; }

@@ -11,9 +11,10 @@ namespace ius::ft {
 AtiNetFtCanDriver::AtiNetFtCanDriver(can::Port& port, const FtDriverConfig& config)
     : port_(port), config_(config) {
   if (!(config.counts_per_force > 0) || !(config.counts_per_torque > 0)) {
-    throw std::invalid_argument("ATI F/T driver: counts_per_force = " + std::to_string(config.counts_per_force) +
-                                ", counts_per_torque = " + std::to_string(config.counts_per_torque) +
-                                ": expected both > 0");
+    throw std::invalid_argument(
+        "ATI F/T driver: counts_per_force = " + std::to_string(config.counts_per_force) +
+        ", counts_per_torque = " + std::to_string(config.counts_per_torque) +
+        ": expected both > 0");
   }
   if (config.base_id + kReplyStatusOffset > CAN_SFF_MASK) {
     throw std::invalid_argument("ATI F/T driver: base_id = " + std::to_string(config.base_id) +
@@ -24,12 +25,14 @@ AtiNetFtCanDriver::AtiNetFtCanDriver(can::Port& port, const FtDriverConfig& conf
 void AtiNetFtCanDriver::requestSample(std::int64_t) {
   const std::uint8_t op[1] = {kOpShortData};
   ++stats_.requests;
-  if (port_.send(can::makeFrame(config_.base_id, op)) != can::SendStatus::kOk) ++stats_.send_failures;
+  if (port_.send(can::makeFrame(config_.base_id, op)) != can::SendStatus::kOk)
+    ++stats_.send_failures;
 }
 
 void AtiNetFtCanDriver::requestDeviceBias() {
   const std::uint8_t op[1] = {kOpBias};
-  if (port_.send(can::makeFrame(config_.base_id, op)) != can::SendStatus::kOk) ++stats_.send_failures;
+  if (port_.send(can::makeFrame(config_.base_id, op)) != can::SendStatus::kOk)
+    ++stats_.send_failures;
 }
 
 void AtiNetFtCanDriver::processInputs(std::int64_t now_ns) {
@@ -62,8 +65,10 @@ bool AtiNetFtCanDriver::onFrame(const can::Frame& frame, std::int64_t now_ns) {
   const bool first = !r.valid;
   if (!first) {
     const auto step = static_cast<std::uint16_t>(counter - r.sample_counter);
-    if (step == 0) ++stats_.repeated;
-    else if (step > 1) stats_.counter_gaps += step - 1u;
+    if (step == 0)
+      ++stats_.repeated;
+    else if (step > 1)
+      stats_.counter_gaps += step - 1u;
   }
   const bool is_new = first || counter != r.sample_counter;
   r.counts = {first_half_[0], first_half_[2], fz, first_half_[1], first_half_[3], tz};

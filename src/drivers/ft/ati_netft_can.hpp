@@ -26,7 +26,7 @@ struct FtDriverConfig {
 };
 
 struct FtReading {
-  Wrench wrench = Wrench::Zero();      // tared
+  Wrench wrench = Wrench::Zero();  // tared
   Wrench untared = Wrench::Zero();
   std::array<std::int16_t, 6> counts{};  // Fx Fy Fz Tx Ty Tz as received
   std::uint16_t status = 0;
@@ -54,7 +54,7 @@ class AtiNetFtCanDriver {
 
   void requestSample(std::int64_t now_ns);
   void requestDeviceBias();
-  void processInputs(std::int64_t now_ns);        // drains the port
+  void processInputs(std::int64_t now_ns);                     // drains the port
   bool onFrame(const can::Frame& frame, std::int64_t now_ns);  // true when it was ours
   // Software tare: the current (untared) wrench becomes zero.
   void tare();

@@ -50,9 +50,11 @@ IUS_BENCH(can_bus_load) {
         rig.device_ports.push_back(std::make_unique<can::VirtualBusPort>(rig.name, options));
         emulators::DriveEmulatorConfig dc;
         dc.node_id = config.drives[i].node_id;
-        dc.rated_torque_mnm = static_cast<std::uint32_t>(config.drives[i].units.rated_torque_mnm + 0.5);
+        dc.rated_torque_mnm =
+            static_cast<std::uint32_t>(config.drives[i].units.rated_torque_mnm + 0.5);
         dc.fd = bus.fd;
-        rig.drives.push_back(std::make_unique<emulators::Cia402DriveEmulator>(*rig.device_ports.back(), dc));
+        rig.drives.push_back(
+            std::make_unique<emulators::Cia402DriveEmulator>(*rig.device_ports.back(), dc));
       }
     }
     if (board.ft && board.ft->bus == bus.name) {
@@ -64,7 +66,8 @@ IUS_BENCH(can_bus_load) {
       rig.device_ports.push_back(std::make_unique<can::VirtualBusPort>(rig.name, options));
       rig.ft_emulator = std::make_unique<emulators::AtiFtEmulator>(
           *rig.device_ports.back(),
-          emulators::FtEmulatorConfig{board.ft->base_id, board.ft->counts_per_force, board.ft->counts_per_torque});
+          emulators::FtEmulatorConfig{board.ft->base_id, board.ft->counts_per_force,
+                                      board.ft->counts_per_torque});
     }
     rigs.push_back(std::move(rig));
   }
@@ -81,7 +84,8 @@ IUS_BENCH(can_bus_load) {
   for (int step = 0; step < 40000; ++step) {
     bool all_ready = true;
     for (auto& rig : rigs) {
-      if (rig.master) all_ready &= rig.master->startup(clock.nowNs()) == canopen::StartupStatus::kReady;
+      if (rig.master)
+        all_ready &= rig.master->startup(clock.nowNs()) == canopen::StartupStatus::kReady;
     }
     if (all_ready) break;
     clock.advance(tick);
