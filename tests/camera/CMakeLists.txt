@@ -1,0 +1,1 @@
+ius_add_test(test_camera_sources SOURCES test_camera_sources.cpp LIBS ius_camera)
