@@ -392,3 +392,29 @@ TEST_CASE("bad master configurations are rejected naming the field", "[canopen][
   CHECK_THROWS_WITH(Master(port, config), Catch::Contains("CAN FD disabled"));
   can::VirtualBusPort::unlink(name);
 }
+
+TEST_CASE("a drive whose master stops sending SYNC faults and removes torque",
+          "[canopen][emulator]") {
+  Rig rig(1, false);
+  REQUIRE(rig.startup() == StartupStatus::kReady);
+  rig.master->setGoal(DriveGoal::kOperationEnabled);
+  REQUIRE(rig.runUntil([&] { return rig.master->allOperationEnabled(); }, 10));
+  rig.master->setTorque(0, 10.0);
+  for (int i = 0; i < 5; ++i) rig.cycle();
+  REQUIRE(rig.drives_[0]->appliedTorquePermille() == 115);
+  // The master process dies: no more cycles, the bus stays up.
+  const std::int64_t stopped = rig.clock.nowNs();
+  int ticks = 0;
+  while (rig.drives_[0]->driveState() == DriveState::kOperationEnabled && ticks < 4000) {
+    rig.ticks(1);
+    ++ticks;
+  }
+  CHECK(rig.drives_[0]->appliedTorquePermille() == 0);
+  CHECK(rig.clock.nowNs() - stopped > 49 * can::kNsPerMs);
+  CHECK(rig.clock.nowNs() - stopped <= 51 * can::kNsPerMs);
+  // The master, back, sees the EMCY and the fault.
+  rig.cycle();
+  rig.cycle();
+  CHECK(rig.master->lastEmergency(0).error_code == 0x8130);
+  CHECK(rig.master->feedback(0).state == DriveState::kFault);
+}

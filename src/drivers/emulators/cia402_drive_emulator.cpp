@@ -138,6 +138,7 @@ void Cia402DriveEmulator::abortNextAccess(std::uint16_t index, std::uint8_t sub,
 }
 
 void Cia402DriveEmulator::poll(std::int64_t now_ns) {
+  now_ns_ = now_ns;
   if (boot_pending_) {
     boot_pending_ = false;
     const std::uint8_t boot[1] = {0x00};
@@ -164,6 +165,10 @@ void Cia402DriveEmulator::poll(std::int64_t now_ns) {
       std::memset(rpdo_data_.data() + frame.size(), 0, rpdo_data_.size() - frame.size());
       rpdo_pending_ = true;
     }
+  }
+  if (config_.sync_timeout_ns > 0 && state_ == DriveState::kOperationEnabled &&
+      now_ns - last_sync_ns_ > config_.sync_timeout_ns) {
+    raiseFault(0x8130);  // life guard / heartbeat error: the master is gone
   }
   const std::uint32_t period_ms = get(kProducerHeartbeat, 0);
   if (period_ms > 0 && now_ns >= next_heartbeat_ns_) {
@@ -280,6 +285,7 @@ void Cia402DriveEmulator::onSdo(const can::Frame& frame) {
 
 void Cia402DriveEmulator::onSync() {
   ++syncs_;
+  last_sync_ns_ = now_ns_;
   if (nmt_ != NmtState::kOperational) return;
   if (fault_reaction_) {
     // The fault reaction (torque off) completes by the next SYNC.

@@ -20,6 +20,9 @@ struct DriveEmulatorConfig {
   std::uint32_t rated_torque_mnm = 1000;     // 0x6076
   std::uint16_t max_torque_permille = 3000;  // 0x6072
   bool fd = false;                           // send PDOs as CAN FD frames (bit-rate switch)
+  // While operation is enabled, no SYNC for this long is a communication fault (EMCY 0x8130):
+  // the drive removes torque if the master dies. 0 disables the watchdog.
+  std::int64_t sync_timeout_ns = 50'000'000;
 };
 
 class Cia402DriveEmulator {
@@ -86,6 +89,8 @@ class Cia402DriveEmulator {
   std::uint16_t controlword_ = 0;
   bool boot_pending_ = true;
   std::int64_t next_heartbeat_ns_ = 0;
+  std::int64_t last_sync_ns_ = 0;
+  std::int64_t now_ns_ = 0;
   std::array<std::uint8_t, 64> rpdo_data_{};
   bool rpdo_pending_ = false;
   bool silent_ = false;
