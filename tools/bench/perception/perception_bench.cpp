@@ -4,12 +4,12 @@
 #include <chrono>
 #include <cmath>
 
-#include <opencv2/imgproc.hpp>
 #include <open3d/camera/PinholeCameraIntrinsic.h>
 #include <open3d/geometry/Image.h>
 #include <open3d/geometry/RGBDImage.h>
 #include <open3d/geometry/TriangleMesh.h>
 #include <open3d/pipelines/integration/UniformTSDFVolume.h>
+#include <opencv2/imgproc.hpp>
 
 #include "bench/bench_registry.hpp"
 #include "perception/core/camera_intrinsics.hpp"
