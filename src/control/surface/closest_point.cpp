@@ -13,7 +13,7 @@ using Vec3 = Eigen::Vector3d;
 
 // Lower bound of the squared distance from p to anything inside the node: the exact squared
 // distance from p to the node's oriented box (FCL's OBB, copied compactly into bvh_boxes).
-inline double boundSquared(const BvhBox& box, const Vec3& p) {
+[[gnu::always_inline]] inline double boundSquared(const BvhBox& box, const Vec3& p) {
   const Vec3 local = box.axes_transposed * (p - box.center);
   return (local.cwiseAbs() - box.extent).cwiseMax(0.0).squaredNorm();
 }
@@ -62,6 +62,65 @@ TriangleClosestPoint closestPointOnTriangle(const Vec3& p, const Vec3& a, const 
   return {a + v * ab + w * ac, Vec3(1 - v - w, v, w), SurfaceFeature::kFace, -1};
 }
 
+namespace {
+
+// Depth-first search of one subtree, nearer child first, pruned by the best distance so far.
+// Holds the query state by value so the compiler keeps it in registers (no aliasing with the
+// stack writes).
+struct Search {
+  const BvhBox* boxes;
+  const SurfaceModel& model;
+  QueryScratch::Entry* stack;
+  Vec3 p;
+  double best;
+  int best_triangle;
+  TriangleClosestPoint best_hit;
+  int nodes_visited = 0;
+  int triangles_tested = 0;
+
+  void subtree(int root, double root_bound) noexcept {
+    if (root_bound >= best) return;
+    int top = 0;
+    stack[0] = {root, root_bound};
+    ++top;
+    while (top > 0) {
+      const QueryScratch::Entry entry = stack[--top];
+      if (entry.bound_squared >= best) continue;
+      const BvhBox& node = boxes[entry.node];
+      ++nodes_visited;
+      if (node.triangle >= 0) {
+        const int t = node.triangle;
+        if (t == best_triangle) continue;
+        const TriangleClosestPoint hit = closestPointOnTriangle(
+            p, corner(model, t, 0), corner(model, t, 1), corner(model, t, 2));
+        ++triangles_tested;
+        const double distance_squared = (p - hit.point).squaredNorm();
+        if (distance_squared < best) {
+          best = distance_squared;
+          best_triangle = t;
+          best_hit = hit;
+        }
+        continue;
+      }
+      const int left = node.first_child;
+      const int right = node.first_child + 1;
+      const double left_bound = boundSquared(boxes[left], p);
+      const double right_bound = boundSquared(boxes[right], p);
+      // Push the farther child first so the nearer one is explored first. The stack never
+      // holds more than depth + 1 entries (each pop pushes at most two; one per level waits).
+      const bool left_first = left_bound <= right_bound;
+      const int near_node = left_first ? left : right;
+      const int far_node = left_first ? right : left;
+      const double near_bound = left_first ? left_bound : right_bound;
+      const double far_bound = left_first ? right_bound : left_bound;
+      if (far_bound < best) stack[top++] = {far_node, far_bound};
+      if (near_bound < best) stack[top++] = {near_node, near_bound};
+    }
+  }
+};
+
+}  // namespace
+
 bool closestPoint(const SurfaceModel& model, QueryScratch& scratch, const Vec3& p,
                   SurfacePoint& out) noexcept {
   out.valid = false;
@@ -82,44 +141,26 @@ bool closestPoint(const SurfaceModel& model, QueryScratch& scratch, const Vec3& 
     ++scratch.triangles_tested;
   }
 
-  int top = 0;
-  scratch.stack[0] = {0, boundSquared(boxes[0], p)};
-  ++top;
-  while (top > 0) {
-    const QueryScratch::Entry entry = scratch.stack[static_cast<std::size_t>(--top)];
-    if (entry.bound_squared >= best) continue;
-    const BvhBox& node = boxes[entry.node];
-    ++scratch.nodes_visited;
-    if (node.triangle >= 0) {
-      const int t = node.triangle;
-      if (t == best_triangle) continue;
-      const TriangleClosestPoint hit =
-          closestPointOnTriangle(p, corner(model, t, 0), corner(model, t, 1), corner(model, t, 2));
-      ++scratch.triangles_tested;
-      const double distance_squared = (p - hit.point).squaredNorm();
-      if (distance_squared < best) {
-        best = distance_squared;
-        best_triangle = t;
-        best_hit = hit;
-      }
-      continue;
+  Search search{boxes, model, scratch.stack.data(), p, best, best_triangle, best_hit};
+  if (best_triangle >= 0) {
+    // Bottom-up from the warm-start leaf: every other triangle lies in exactly one sibling
+    // subtree of the leaf's ancestors, so searching those (innermost first, each pruned by its
+    // box) is exact and skips re-deriving the path the previous query already found.
+    int node = model.triangle_leaf[static_cast<std::size_t>(best_triangle)];
+    while (node > 0) {
+      const int parent = model.bvh_parent[static_cast<std::size_t>(node)];
+      const int first = boxes[parent].first_child;
+      const int sibling = node == first ? first + 1 : first;
+      search.subtree(sibling, boundSquared(boxes[sibling], p));
+      node = parent;
     }
-    const int left = node.first_child;
-    const int right = node.first_child + 1;
-    const double left_bound = boundSquared(boxes[left], p);
-    const double right_bound = boundSquared(boxes[right], p);
-    // Push the farther child first so the nearer one is explored first. The stack never holds
-    // more than depth + 1 entries (each pop pushes at most two, one per level stays pending).
-    const bool left_first = left_bound <= right_bound;
-    const int near_node = left_first ? left : right;
-    const int far_node = left_first ? right : left;
-    const double near_bound = left_first ? left_bound : right_bound;
-    const double far_bound = left_first ? right_bound : left_bound;
-    if (far_bound < best) scratch.stack[static_cast<std::size_t>(top++)] = {far_node, far_bound};
-    if (near_bound < best) {
-      scratch.stack[static_cast<std::size_t>(top++)] = {near_node, near_bound};
-    }
+  } else {
+    search.subtree(0, boundSquared(boxes[0], p));
   }
+  best_triangle = search.best_triangle;
+  best_hit = search.best_hit;
+  scratch.nodes_visited = search.nodes_visited;
+  scratch.triangles_tested += search.triangles_tested;
   scratch.model_id = model.id;
   scratch.last_triangle = best_triangle;
 

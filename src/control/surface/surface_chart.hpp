@@ -24,9 +24,11 @@ struct ChartParams {
   // Infinity charts the whole mesh uniformly.
   double focus_radius = std::numeric_limits<double>::infinity();
   double outside_weight = 0.02;
-  int max_iterations = 60;
+  // ARAP converges fast from the projection: on the dome 4 iterations already meet the
+  // [0.9, 1.1] criterion; the factorisation, not the iterations, dominates the build time.
+  int max_iterations = 10;
   // Stop when an iteration lowers the ARAP energy by less than this fraction.
-  double relative_tolerance = 1e-6;
+  double relative_tolerance = 1e-5;
 };
 
 struct SurfaceChart {

@@ -172,6 +172,8 @@ SurfaceBuildResult buildSurfaceModel(geometry::TriangleMesh mesh,
       return result;
     }
     model->bvh_boxes.resize(static_cast<std::size_t>(bvh->getNumBVs()));
+    model->bvh_parent.assign(static_cast<std::size_t>(bvh->getNumBVs()), -1);
+    model->triangle_leaf.assign(m, -1);
     for (int i = 0; i < bvh->getNumBVs(); ++i) {
       const auto& node = bvh->getBV(i);
       BvhBox& box = model->bvh_boxes[static_cast<std::size_t>(i)];
@@ -180,6 +182,12 @@ SurfaceBuildResult buildSurfaceModel(geometry::TriangleMesh mesh,
       box.extent = node.bv.obb.extent;
       box.first_child = node.first_child;
       box.triangle = node.isLeaf() ? node.primitiveId() : -1;
+      if (node.isLeaf()) {
+        model->triangle_leaf[static_cast<std::size_t>(box.triangle)] = i;
+      } else {
+        model->bvh_parent[static_cast<std::size_t>(node.leftChild())] = i;
+        model->bvh_parent[static_cast<std::size_t>(node.rightChild())] = i;
+      }
     }
     model->bvh = std::move(bvh);
     model->build_timings.total_ms = millisecondsSince(build_start);

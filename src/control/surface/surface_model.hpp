@@ -50,6 +50,8 @@ struct SurfaceModel {
   SurfaceChart chart;
   std::shared_ptr<const SurfaceBvh> bvh;  // model frame = base frame; leaves hold one triangle
   std::vector<BvhBox> bvh_boxes;          // bvh_boxes[i] mirrors bvh->getBV(i).bv.obb
+  std::vector<int> bvh_parent;            // parent node of each node (-1 for the root)
+  std::vector<int> triangle_leaf;         // leaf node holding each triangle
   int bvh_depth = 0;                      // levels below the root (a lone root has depth 0)
   double mean_edge_length = 0.0;          // m
   // Where the build time went (ms), for the ingest budget.

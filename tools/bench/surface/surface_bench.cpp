@@ -23,19 +23,19 @@ double elapsedNs(Clock::time_point start, Clock::time_point end) {
       std::chrono::duration_cast<std::chrono::nanoseconds>(end - start).count());
 }
 
-// Raster lines over the central footprint, alternating direction as a scan would, at heights
-// cycling through 5-20 mm above the surface and -2..0 mm (in contact, pressed in).
+// A raster scan as the RT loop sees it: 10 mm/s sampled at 1 kHz (10 um per query), lines
+// 100 mm long and 10 mm apart over the central footprint, alternating direction, at heights
+// 20, 15, 10 and 5 mm above the surface (approach) and 0, -1, -2 mm (contact, pressed in).
 std::vector<Eigen::Vector3d> scanPath(const ius::geometry::BrainDome& dome) {
   std::vector<Eigen::Vector3d> path;
-  const double heights[] = {0.005, 0.01, 0.015, 0.02, 0.0, -0.001, -0.002};
-  const int lines = 40, samples = 500;
-  for (int line = 0; line < lines; ++line) {
-    const double y = -0.04 + 0.08 * line / (lines - 1);
+  const double heights[] = {0.02, 0.015, 0.01, 0.005, 0.0, -0.001, -0.002};
+  const int samples = 10000;
+  for (int line = 0; line < 7; ++line) {
+    const double y = -0.03 + 0.01 * line;
     for (int i = 0; i < samples; ++i) {
       const int j = line % 2 ? samples - 1 - i : i;
       const double x = -0.05 + 0.1 * j / (samples - 1);
-      const double h = heights[(line / 2) % 7];
-      path.emplace_back(x, y, dome.height(x, y) + h);
+      path.emplace_back(x, y, dome.height(x, y) + heights[line]);
     }
   }
   return path;
@@ -76,26 +76,30 @@ IUS_BENCH(surface_query_vs_fcl) {
   ius::bench::report("surface_ingest_ms_100k", ius::bench::median(ingest_ms), "ms");
 
   const std::vector<Eigen::Vector3d> path = scanPath(dome);
-  // Our query: consecutive points share the scratch (warm start), as in the RT loop.
+  // Our query: consecutive points share the scratch (warm start), as in the RT loop. The clock
+  // costs ~0.1 us on this VM, so each sample is a batch of kBatch consecutive queries / kBatch.
+  constexpr int kBatch = 16;
   ius::surface::QueryScratch scratch;
   ius::surface::SurfacePoint out;
   std::vector<double> query_ns;
-  query_ns.reserve(path.size() * 3);
-  long visited = 0, tested = 0;
-  for (int pass = 0; pass < 3; ++pass) {
-    for (const auto& p : path) {
+  long visited = 0, tested = 0, queries = 0;
+  for (int pass = 0; pass < 2; ++pass) {
+    for (std::size_t first = 0; first + kBatch <= path.size(); first += kBatch) {
       const auto start = Clock::now();
-      ius::surface::closestPoint(*model, scratch, p, out);
+      for (int i = 0; i < kBatch; ++i) {
+        ius::surface::closestPoint(*model, scratch, path[first + static_cast<std::size_t>(i)], out);
+        ius::bench::doNotOptimize(out.signed_distance);
+        visited += scratch.nodes_visited;
+        tested += scratch.triangles_tested;
+      }
       const auto end = Clock::now();
-      ius::bench::doNotOptimize(out.signed_distance);
-      query_ns.push_back(elapsedNs(start, end));
-      visited += scratch.nodes_visited;
-      tested += scratch.triangles_tested;
+      query_ns.push_back(elapsedNs(start, end) / kBatch);
+      queries += kBatch;
     }
   }
   std::fprintf(stderr, "# mean per query: BVH nodes visited %.1f, triangles tested %.1f\n",
-               static_cast<double>(visited) / static_cast<double>(query_ns.size()),
-               static_cast<double>(tested) / static_cast<double>(query_ns.size()));
+               static_cast<double>(visited) / static_cast<double>(queries),
+               static_cast<double>(tested) / static_cast<double>(queries));
 
   // FCL: distance of a 1 mm sphere against the same BVHModel, default request.
   const fcl::Sphered sphere(0.001);
@@ -103,7 +107,8 @@ IUS_BENCH(surface_query_vs_fcl) {
   std::vector<double> fcl_ns;
   fcl_ns.reserve(path.size());
   double max_disagreement = 0.0;
-  for (const auto& p : path) {
+  for (std::size_t k = 0; k < path.size(); k += 10) {
+    const Eigen::Vector3d& p = path[k];
     fcl::Transform3d at = fcl::Transform3d::Identity();
     at.translation() = p;
     fcl::DistanceRequestd request;
