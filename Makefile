@@ -26,7 +26,7 @@ test-release: build
 	ctest --test-dir $(BUILD_DIR) -j $(JOBS) --output-on-failure
 
 $(ASAN_DIR)/build.ninja:
-	cmake -S . -B $(ASAN_DIR) $(CMAKE_GEN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DIUS_SANITIZE=ON
+	cmake -S . -B $(ASAN_DIR) $(CMAKE_GEN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DIUS_SANITIZE=ON -DIUS_BUILD_TOOLS=OFF
 
 test-asan: $(ASAN_DIR)/build.ninja
 	cmake --build $(ASAN_DIR) -j $(JOBS)

@@ -1,3 +1,8 @@
+# The sanitizer build exists to run the tests; benches and the demo are measured in Release only.
+option(IUS_BUILD_TOOLS "Build ius-bench and ius-demo" ON)
+if(NOT IUS_BUILD_TOOLS)
+  return()
+endif()
 foreach(dir bench demo)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})

@@ -13,7 +13,9 @@ inline void noteAllocation() {
 }  // namespace
 
 #if defined(__SANITIZE_ADDRESS__)
-#include <sanitizer/allocator_interface.h>
+// Declared here: GCC's libasan provides it, but Debian ships the header only with clang.
+extern "C" int __sanitizer_install_malloc_and_free_hooks(
+    void (*malloc_hook)(const volatile void*, std::size_t), void (*free_hook)(const volatile void*));
 
 namespace {
 void onSanitizerMalloc(const volatile void*, std::size_t) { noteAllocation(); }
