@@ -25,7 +25,7 @@ LockstepLoop::LockstepLoop(Plant& plant, double rate_hz, ControllerCallback cont
                                 ": expected >= 0");
   }
   if (!controller_) throw std::invalid_argument("LockstepLoop: no controller callback");
-  pipeline_.assign(static_cast<std::size_t>(delay_cycles), JointVector::Zero());
+  pipeline_.assign(static_cast<std::size_t>(delay_cycles), InFlight{});
 }
 
 std::int64_t LockstepLoop::run(std::int64_t cycles,
@@ -55,17 +55,19 @@ std::int64_t LockstepLoop::run(std::int64_t cycles,
     controller_(sample, command);
 
     // The torque that reaches the joints this cycle: the oldest one in flight.
-    JointVector applied = command.tau;
+    InFlight applied{command.tau, command.brake};
     if (!pipeline_.empty()) {
       applied = pipeline_.front();
       pipeline_.erase(pipeline_.begin());
-      pipeline_.push_back(command.tau);
+      pipeline_.push_back(InFlight{command.tau, command.brake});
     }
-    plant_.setTorque(applied);
+    plant_.setBrakes(applied.brake);
+    plant_.setTorque(applied.tau);
     plant_.step(period_s_);
 
     row.tau = command.tau;
     row.tau_applied = plant_.state().tau_applied;
+    row.braked = applied.brake;
     row.rho = command.rho;
     row.rho_desired = command.rho_desired;
     row.misalignment_rad = command.misalignment_rad;

@@ -25,6 +25,7 @@ struct LoopSample {
 // What the controller returns: the torque, plus what it wants recorded.
 struct LoopCommand {
   JointVector tau = JointVector::Zero();
+  bool brake = false;  // torque off: the plant's holding brakes engage (same delay as tau)
   Vector6 rho = Vector6::Zero();
   Vector6 rho_desired = Vector6::Zero();
   double misalignment_rad = 0.0;  // probe axis vs -normal, as the controller sees it
@@ -39,6 +40,7 @@ struct TraceRow {
   JointVector qdot = JointVector::Zero();         // truth
   JointVector tau = JointVector::Zero();          // the command the controller produced this cycle
   JointVector tau_applied = JointVector::Zero();  // what the joints got during this cycle
+  bool braked = false;                            // the brakes held the joints this cycle
   Vector6 rho = Vector6::Zero();
   Vector6 rho_desired = Vector6::Zero();
   double misalignment_rad = 0.0;
@@ -72,7 +74,11 @@ class LockstepLoop {
   Plant& plant_;
   double period_s_;
   ControllerCallback controller_;
-  std::vector<JointVector> pipeline_;  // torques in flight, oldest first (size delay_cycles)
+  struct InFlight {
+    JointVector tau = JointVector::Zero();
+    bool brake = false;
+  };
+  std::vector<InFlight> pipeline_;  // commands in flight, oldest first (size delay_cycles)
   std::int64_t cycle_ = 0;
   std::vector<TraceRow> trace_;
 };

@@ -206,6 +206,7 @@ void Plant::reset(const JointVector& q, const JointVector& qdot) {
     data_->qvel[i] = qdot[i];
   }
   noise_.reseed(options_.seed.value_or(config_.seed));
+  brakes_ = false;
   state_ = PlantState{};
   refreshKinematicsAndContact();
   publishState();
@@ -215,6 +216,13 @@ void Plant::setTissue(TissueSurface* tissue) {
   tissue_ = tissue;
   refreshKinematicsAndContact();
   publishState();
+}
+
+void Plant::setBrakes(bool engaged) {
+  brakes_ = engaged;
+  if (engaged) {
+    for (int i = 0; i < kDof; ++i) data_->qvel[i] = 0.0;
+  }
 }
 
 void Plant::setTorque(const JointVector& tau) {
@@ -235,6 +243,13 @@ void Plant::step(double dt) {
                                 std::to_string(model_->opt.timestep));
   }
   for (long k = 0; k < substeps; ++k) {
+    if (brakes_) {  // ideal holding brakes: no motion, time goes on
+      for (int i = 0; i < kDof; ++i) data_->qvel[i] = 0.0;
+      data_->time += model_->opt.timestep;
+      state_.tau_friction.setZero();
+      refreshKinematicsAndContact();
+      continue;
+    }
     const JointVector qdot = Eigen::Map<const JointVector>(data_->qvel);
     state_.tau_friction =
         options_.joint_friction ? gazFrictionTorque(config_.friction, qdot) : JointVector::Zero();

@@ -75,6 +75,10 @@ class Plant {
   // Joint torques for the next step(s); saturated at limits.joints.torque_max. Non-finite
   // torques are rejected (std::invalid_argument) and the last good torque is kept.
   void setTorque(const JointVector& tau);
+  // Holding brakes (applied when the drives' torque is off after a category-0/1 stop): while
+  // engaged the joints stand still whatever the torque; the tissue wrench is still reported.
+  void setBrakes(bool engaged);
+  bool brakesEngaged() const { return brakes_; }
   // Advances by dt, a whole number of MuJoCo timesteps (std::invalid_argument otherwise).
   void step(double dt);
   const PlantState& state() const { return state_; }
@@ -105,6 +109,7 @@ class Plant {
   JointVector torque_max_ = JointVector::Zero();  // 0: no saturation
   WinklerContact contact_model_;
   TissueSurface* tissue_ = nullptr;
+  bool brakes_ = false;
   SensorNoise noise_;
   PlantState state_;
 };

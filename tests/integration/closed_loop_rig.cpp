@@ -1,0 +1,200 @@
+#include "closed_loop_rig.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "control/model/model_builder.hpp"
+#include "geometry/brain_dome.hpp"
+#include "geometry/mesh_generators.hpp"
+#include "sim/plant/winkler_contact.hpp"
+
+namespace ius::integration {
+
+const char* toString(Phantom phantom) {
+  switch (phantom) {
+    case Phantom::kPlane:
+      return "plane";
+    case Phantom::kSphere:
+      return "sphere";
+    case Phantom::kDome:
+      return "dome";
+  }
+  return "?";
+}
+
+namespace {
+
+board::JointArray homePosture() {
+  board::JointArray q;
+  q << 0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785;
+  return q;
+}
+
+board::Board rigBoard() {
+  board::Board board = board::loadBoard(std::string(IUS_BOARDS_DIR) + "/sim");
+  // A coarser face grid than the board's (same stiffness per area): fast enough for ASan runs.
+  board.plant->tissue.samples_length = 10;
+  board.plant->tissue.samples_width = 3;
+  return board;
+}
+
+// The phantom in its own frame, and the point where the scan starts: its top, or on the dome
+// the point near the top whose normal is closest to vertical (the probe starts aligned with it,
+// as after the approach of a real procedure).
+geometry::TriangleMesh phantomMesh(Phantom phantom, Eigen::Vector3d& start) {
+  switch (phantom) {
+    case Phantom::kPlane: {
+      geometry::PlaneParams params;
+      params.size_x = params.size_y = 0.16;
+      params.divisions_x = params.divisions_y = 32;
+      start = Eigen::Vector3d::Zero();
+      return geometry::makePlane(params);
+    }
+    case Phantom::kSphere: {
+      geometry::SphereCapParams params;
+      params.radius = 0.08;
+      params.cap_angle = 0.9;
+      params.rings = 24;
+      start = Eigen::Vector3d(0.0, 0.0, params.radius);
+      return geometry::makeSphereCap(params);
+    }
+    case Phantom::kDome: {
+      geometry::BrainDomeParams params;
+      params.rings = 40;
+      const geometry::BrainDome dome(params);
+      double best = -1.0;
+      start = Eigen::Vector3d(0.0, 0.0, dome.height(0.0, 0.0));
+      const double h = 1e-4;
+      for (double x = -0.012; x <= 0.012; x += 0.0005) {
+        for (double y = -0.012; y <= 0.012; y += 0.0005) {
+          const double gx = (dome.height(x + h, y) - dome.height(x - h, y)) / (2 * h);
+          const double gy = (dome.height(x, y + h) - dome.height(x, y - h)) / (2 * h);
+          const double nz = 1.0 / std::sqrt(1.0 + gx * gx + gy * gy);
+          // Level points are gyrus crowns or sulcus floors: take the highest, a crown, so that
+          // the closest point from above is the point below and not a sulcus wall.
+          const double z = dome.height(x, y);
+          if (nz > 0.999 && z > best) {
+            best = z;
+            start = Eigen::Vector3d(x, y, z);
+          }
+        }
+      }
+      return dome.mesh();
+    }
+  }
+  throw std::logic_error("unknown phantom");
+}
+
+}  // namespace
+
+ClosedLoopRig::ClosedLoopRig(const RigOptions& options)
+    : board_(rigBoard()),
+      robot_(model::buildModel(board_)),
+      controller_model_(controller::makeControllerModel(board_, robot_)),
+      safety_model_(safety::makeSafetyModel(board_, robot_)),
+      setpoints_(controller::setpointLimitsFromBoard(board_)) {
+  controller::initControllerData(controller_model_, controller_data_);
+  safety::initSafetyData(safety_model_, safety_data_);
+  ft_frame_ = model::frameIndex(robot_, "ft_sensor");
+  if (ft_frame_ < 0) throw std::runtime_error("rig: the model has no ft_sensor frame");
+
+  sim::PlantOptions plant_options;
+  plant_options.seed = options.seed;
+  plant_options.joint_friction = options.joint_friction;
+  plant_options.sensor_noise = options.sensor_noise;
+  plant_ = std::make_unique<sim::Plant>(board_, plant_options);
+  plant_->reset(homePosture());
+  const Eigen::Isometry3d tcp = plant_->state().probe_tcp;
+
+  // Place the phantom so that its start point is start_height below the probe face.
+  Eigen::Vector3d start = Eigen::Vector3d::Zero();
+  geometry::TriangleMesh mesh = phantomMesh(options.phantom, start);
+  const Eigen::Vector3d offset =
+      tcp.translation() - Eigen::Vector3d(0, 0, options.start_height_m) - start;
+  for (auto& v : mesh.vertices) v += offset;
+  surface::SurfaceBuildParams build;
+  build.chart.origin = offset + start;
+  build.chart.s1_direction = Eigen::Vector3d::UnitX();
+  build.chart.focus_radius = 0.04;
+  const surface::SurfaceBuildResult built = surface::buildSurfaceModel(std::move(mesh), build);
+  if (!built.ok()) throw std::runtime_error("rig: surface build failed: " + built.error);
+  surface_ = built.model;
+  tissue_ = std::make_unique<sim::MeshTissue>(surface_);
+  plant_->setTissue(tissue_.get());
+
+  // Start the setpoints where the probe is.
+  controller::updateKinematics(controller_model_, controller_data_, plant_->state().q);
+  surface::closestPoint(*surface_, scratch_, controller_data_.tcp_pose.translation, point_);
+  const Eigen::Vector3d x_axis = controller_data_.tcp_pose.rotation.col(0);
+  const double psi = std::atan2(-x_axis.dot(point_.frame.col(1)), x_axis.dot(point_.frame.col(0)));
+  start_ << point_.s.x(), point_.s.y(), point_.signed_distance, psi;
+  setpoints_.reset(start_);
+
+  loop_ = std::make_unique<sim::LockstepLoop>(
+      *plant_, board_.control.rate_hz,
+      [this](const sim::LoopSample& sample, sim::LoopCommand& command) {
+        controlCycle(sample, command);
+      });
+}
+
+void ClosedLoopRig::controlCycle(const sim::LoopSample& sample, sim::LoopCommand& command) {
+  controller::updateKinematics(controller_model_, controller_data_, sample.q);
+  surface::closestPoint(*surface_, scratch_, controller_data_.tcp_pose.translation, point_);
+  controller::Setpoint setpoint;
+  setpoints_.step(controller_model_.period_s, setpoint);
+
+  controller::ControllerInput input;
+  input.mode = controller::ControlMode::kSurfaceImpedance;
+  input.q = sample.q;
+  input.qdot = sample.qdot;
+  input.surface_point = &point_;
+  input.surface.position = setpoint.position.head<3>();
+  input.surface.velocity = setpoint.velocity.head<3>();
+  input.surface.psi = setpoint.position[3];
+  controller::ControllerOutput output;
+  controller::controllerStep(controller_model_, controller_data_, input, output);
+
+  // The F/T force into the base frame with the measured kinematics, as the RT loop does.
+  const model::Transform sensor = model::framePose(robot_, controller_data_.robot, ft_frame_);
+  safety::SafetyInput safety_input;
+  safety_input.cycle = sample.cycle;
+  safety_input.time_s = sample.time_s;
+  safety_input.q = sample.q;
+  safety_input.qdot = sample.qdot;
+  safety_input.tau_command = output.tau;
+  safety_input.ft_valid = true;
+  safety_input.force = sensor.rotation * sample.wrench.head<3>();
+  safety_input.surface_point = &point_;
+  safety_input.surface_mode = true;
+  safety_input.stamps = {sample.time_s, sample.time_s, sample.time_s, sample.time_s};
+  safety::SafetyOutput safety_output;
+  safety::safetyStep(safety_model_, safety_data_, safety_input, safety_output);
+  controller::noteAppliedTorque(controller_data_, safety_output.tau);
+
+  command.tau = safety_output.tau;
+  command.brake = !safety_output.torque_enabled;
+  command.rho = controller_data_.coordinates.rho;
+  command.rho_desired.head<4>() = setpoint.position;
+  command.misalignment_rad = controller_data_.coordinates.axis_misalignment_rad;
+  command.monitored_force = safety_output.normal_force;
+  command.status = static_cast<int>(safety_output.state);
+}
+
+surface::SurfacePoint ClosedLoopRig::truthPoint(const Eigen::Vector3d& tcp) {
+  surface::SurfacePoint point;
+  surface::closestPoint(*surface_, truth_scratch_, tcp, point);
+  return point;
+}
+
+double ClosedLoopRig::tissueForceAt(const Eigen::Isometry3d& tcp, double d) {
+  const surface::SurfacePoint point = truthPoint(tcp.translation());
+  const Eigen::Matrix3d rotation = tcp.linear();
+  const sim::WinklerContact contact(board_.plant->tissue);
+  sim::MeshTissue tissue(surface_);
+  const sim::ContactWrench wrench =
+      contact.compute(tissue, rotation, point.point + d * point.normal, Eigen::Vector3d::Zero(),
+                      Eigen::Vector3d::Zero());
+  return wrench.force.dot(point.normal);
+}
+
+}  // namespace ius::integration

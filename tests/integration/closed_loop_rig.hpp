@@ -1,0 +1,72 @@
+#pragma once
+// The closed loop of issue 3 item 8, assembled from the real parts: the MuJoCo plant with the
+// Winkler tissue on a phantom mesh, and in the controller callback the surface query, the
+// setpoint generator, the impedance controller and the safety monitor, exactly in RT order.
+#include <memory>
+
+#include "board/board.hpp"
+#include "control/controller/controller.hpp"
+#include "control/controller/setpoint_generator.hpp"
+#include "control/safety/safety_monitor.hpp"
+#include "control/surface/closest_point.hpp"
+#include "control/surface/surface_model.hpp"
+#include "sim/lockstep/lockstep_loop.hpp"
+#include "sim/plant/mesh_tissue.hpp"
+#include "sim/plant/plant.hpp"
+
+namespace ius::integration {
+
+enum class Phantom { kPlane, kSphere, kDome };
+const char* toString(Phantom phantom);
+
+struct RigOptions {
+  Phantom phantom = Phantom::kPlane;
+  double start_height_m = 0.005;  // probe face above the surface at the start
+  std::uint64_t seed = 1;
+  bool joint_friction = true;
+  bool sensor_noise = true;
+};
+
+class ClosedLoopRig {
+ public:
+  explicit ClosedLoopRig(const RigOptions& options);
+
+  sim::Plant& plant() { return *plant_; }
+  sim::LockstepLoop& loop() { return *loop_; }
+  controller::SetpointGenerator& setpoints() { return setpoints_; }
+  const board::Board& board() const { return board_; }
+  const controller::ControllerModel& controllerModel() const { return controller_model_; }
+  const safety::SafetyData& safetyData() const { return safety_data_; }
+  const surface::SurfaceModel& surface() const { return *surface_; }
+  // rho_d at the start: the probe's own (s1, s2, d, psi), so nothing jumps.
+  const Eigen::Vector4d& start() const { return start_; }
+
+  // Truth: the probe TCP's signed distance and the surface normal at its closest point.
+  surface::SurfacePoint truthPoint(const Eigen::Vector3d& tcp);
+  // The static tissue force (along the normal) for the probe with the orientation of `tcp`, its
+  // centre at distance d along the normal from the surface point under `tcp`: the tissue half
+  // of the series spring.
+  double tissueForceAt(const Eigen::Isometry3d& tcp, double d);
+
+ private:
+  void controlCycle(const sim::LoopSample& sample, sim::LoopCommand& command);
+
+  board::Board board_;
+  model::Model robot_;
+  controller::ControllerModel controller_model_;
+  controller::ControllerData controller_data_;
+  safety::SafetyModel safety_model_;
+  safety::SafetyData safety_data_;
+  std::shared_ptr<const surface::SurfaceModel> surface_;
+  surface::QueryScratch scratch_;
+  surface::QueryScratch truth_scratch_;
+  surface::SurfacePoint point_;
+  std::unique_ptr<sim::MeshTissue> tissue_;
+  std::unique_ptr<sim::Plant> plant_;
+  std::unique_ptr<sim::LockstepLoop> loop_;
+  controller::SetpointGenerator setpoints_;
+  model::FrameIndex ft_frame_ = -1;
+  Eigen::Vector4d start_ = Eigen::Vector4d::Zero();
+};
+
+}  // namespace ius::integration
