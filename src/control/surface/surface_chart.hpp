@@ -25,8 +25,8 @@ struct ChartParams {
   double focus_radius = std::numeric_limits<double>::infinity();
   double outside_weight = 0.02;
   // ARAP converges fast from the projection: on the dome 4 iterations already meet the
-  // [0.9, 1.1] criterion; the factorisation, not the iterations, dominates the build time.
-  int max_iterations = 10;
+  // [0.9, 1.1] criterion (99.9% of the area); more iterations buy little at 100k triangles.
+  int max_iterations = 6;
   // Stop when an iteration lowers the ARAP energy by less than this fraction.
   double relative_tolerance = 1e-5;
 };

@@ -2,6 +2,7 @@
 
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/math/bv/OBBRSS.h>
+#include <time.h>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -16,6 +17,12 @@ namespace ius::surface {
 namespace {
 
 std::atomic<std::uint64_t> g_next_model_id{1};
+
+double threadCpuMs() {
+  timespec now{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+  return static_cast<double>(now.tv_sec) * 1e3 + static_cast<double>(now.tv_nsec) * 1e-6;
+}
 
 double millisecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
@@ -126,9 +133,10 @@ SurfaceBuildResult buildSurfaceModel(geometry::TriangleMesh mesh,
     // The FCL tree and the chart are independent: build the tree on a second thread.
     auto bvh = std::make_shared<SurfaceBvh>();
     bool bvh_ok = false;
-    double bvh_ms = 0.0;
-    std::thread bvh_thread([&mesh, &bvh, &bvh_ok, &bvh_ms, m, n] {
+    double bvh_ms = 0.0, bvh_cpu_ms = 0.0;
+    std::thread bvh_thread([&mesh, &bvh, &bvh_ok, &bvh_ms, &bvh_cpu_ms, m, n] {
       const auto bvh_start = std::chrono::steady_clock::now();
+      const double cpu_start = threadCpuMs();
       try {
         std::vector<fcl::Triangle> triangles;
         triangles.reserve(m);
@@ -143,9 +151,11 @@ SurfaceBuildResult buildSurfaceModel(geometry::TriangleMesh mesh,
         bvh_ok = false;  // out of memory: reported as a failed build
       }
       bvh_ms = millisecondsSince(bvh_start);
+      bvh_cpu_ms = threadCpuMs() - cpu_start;
     });
     // Chart.
     const auto chart_start = std::chrono::steady_clock::now();
+    const double chart_cpu_start = threadCpuMs();
     std::optional<std::string> chart_error;
     try {
       chart_error = buildChart(mesh, params.chart, model->chart);
@@ -159,6 +169,8 @@ SurfaceBuildResult buildSurfaceModel(geometry::TriangleMesh mesh,
       return result;
     }
     model->build_timings.chart_ms = millisecondsSince(chart_start);
+    model->build_timings.chart_cpu_ms = threadCpuMs() - chart_cpu_start;
+    model->build_timings.bvh_cpu_ms = bvh_cpu_ms;
     model->build_timings.bvh_ms = bvh_ms;
     if (!bvh_ok) {
       result.error = "bvh: FCL could not build the BVHModel";
