@@ -17,6 +17,9 @@ option(IUS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer"
 add_compile_options(-Wall -Wextra -Werror)
 if(IUS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # GCC 12 reports false maybe-uninitialized warnings inside libstdc++ (std::regex, std::function)
+  # when instrumented; the Release build keeps the warning as an error.
+  add_compile_options(-Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
   add_compile_definitions(IUS_SANITIZE=1)
 endif()
