@@ -7,7 +7,8 @@ ius_add_library(ius_perception
           scene/triangle_bvh.cpp scene/sim_scene.cpp scene/rgbd_renderer.cpp
           localise/plane_fit.cpp localise/marker_plane.cpp
           fusion/tsdf_volume.cpp fusion/marching_tetrahedra.cpp fusion/mesh_cleaning.cpp
- fusion/mesh_error.cpp fusion/fusion_roi.cpp scene/sim_work_cell.cpp
+          fusion/mesh_error.cpp fusion/fusion_roi.cpp scene/sim_work_cell.cpp
+          calib/aruco_grid_board.cpp calib/hand_eye.cpp
   PUBLIC_LIBS ius_geometry Eigen3::Eigen ${OpenCV_LIBS} Threads::Threads)
 target_include_directories(ius_perception SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 
@@ -15,3 +16,11 @@ target_include_directories(ius_perception SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 ius_add_library(ius_perception_views
   SOURCES views/view_planner.cpp
   PUBLIC_LIBS ius_perception ius_model)
+
+# Hand-eye capture on the sim work cell (IK on the robot model, rendering, board pose).
+ius_add_library(ius_perception_calib
+  SOURCES calib/sim_hand_eye.cpp
+  PUBLIC_LIBS ius_perception_views ius_board)
+
+# The process mains (thin wrappers over the libraries).
+add_subdirectory(app)
