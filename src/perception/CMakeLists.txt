@@ -22,5 +22,10 @@ ius_add_library(ius_perception_calib
   SOURCES calib/sim_hand_eye.cpp
   PUBLIC_LIBS ius_perception_views ius_board)
 
+# The sim scan procedure ius-perception runs: survey, localise, plan, capture, fuse, clean.
+ius_add_library(ius_perception_pipeline
+  SOURCES pipeline/sim_scan.cpp
+  PUBLIC_LIBS ius_perception_views ius_board)
+
 # The process mains (thin wrappers over the libraries).
 add_subdirectory(app)

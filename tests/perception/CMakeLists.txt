@@ -3,3 +3,4 @@ ius_add_test(test_perception_localise SOURCES test_localise.cpp LIBS ius_percept
 ius_add_test(test_perception_fusion SOURCES test_fusion.cpp LIBS ius_perception)
 ius_add_test(test_perception_views SOURCES test_views.cpp LIBS ius_perception_views ius_board)
 ius_add_test(test_perception_hand_eye SOURCES test_hand_eye.cpp LIBS ius_perception_calib ius_board)
+ius_add_test(test_perception_pipeline SOURCES test_pipeline.cpp LIBS ius_perception_pipeline ius_ipc)

@@ -1,6 +1,7 @@
 #include "perception/views/view_planner.hpp"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -119,23 +120,46 @@ ViewPlan planOrbit(const model::Model& model, const std::string& camera_frame,
     view.azimuth_rad = 2.0 * M_PI * i / o.views;
     view.base_T_camera =
         orbitCameraPose(centre, normal, o.tilt_deg * M_PI / 180.0, o.distance_m, view.azimuth_rad);
-    IkResult ik = solveIk(model, data, frame, view.base_T_camera, seed, o.ik);
-    if (!ik.converged) ik = solveIk(model, data, frame, view.base_T_camera, q_start, o.ik);
-    std::string why;
-    if (!ik.converged) {
+    const Eigen::Isometry3d orbit_pose = view.base_T_camera;
+    std::vector<model::JointVector> seeds = {seed, q_start};
+    seeds.insert(seeds.end(), o.extra_ik_seeds.begin(), o.extra_ik_seeds.end());
+    std::vector<double> rolls = o.roll_candidates_deg;
+    if (rolls.empty()) rolls.push_back(0.0);
+    IkResult best;
+    best.position_error_m = std::numeric_limits<double>::infinity();
+    std::string blocked;
+    for (size_t r = 0; r < rolls.size() && !view.reachable; ++r) {
+      const Eigen::Isometry3d target =
+          orbit_pose * Eigen::AngleAxisd(rolls[r] * M_PI / 180.0, Eigen::Vector3d::UnitZ());
+      for (size_t s = 0; s < seeds.size() && !view.reachable; ++s) {
+        const IkResult ik = solveIk(model, data, frame, target, seeds[s], o.ik);
+        if (!ik.converged) {
+          if (ik.position_error_m < best.position_error_m) best = ik;
+          continue;
+        }
+        std::string why;
+        if (!segmentClear(model, data, plan.waypoints.back(), ik.q, obstacles, o.clearance_m,
+                          o.samples_per_segment, &why)) {
+          if (blocked.empty()) blocked = why;
+          continue;
+        }
+        view.reachable = true;
+        view.q = ik.q;
+        view.base_T_camera = target;
+        plan.waypoints.push_back(ik.q);
+        seed = ik.q;
+      }
+    }
+    if (!view.reachable) {
       std::ostringstream m;
-      m << "view " << i << " (azimuth " << view.azimuth_rad * 180 / M_PI
-        << " deg): IK did not converge (position " << ik.position_error_m * 1e3 << " mm, rotation "
-        << ik.rotation_error_rad * 180 / M_PI << " deg)";
+      m << "view " << i << " (azimuth " << view.azimuth_rad * 180 / M_PI << " deg): ";
+      if (!blocked.empty()) {
+        m << "move blocked: " << blocked;
+      } else {
+        m << "IK did not converge (best: position " << best.position_error_m * 1e3
+          << " mm, rotation " << best.rotation_error_rad * 180 / M_PI << " deg)";
+      }
       view.reason = m.str();
-    } else if (!segmentClear(model, data, plan.waypoints.back(), ik.q, obstacles, o.clearance_m,
-                             o.samples_per_segment, &why)) {
-      view.reason = "view " + std::to_string(i) + ": move blocked: " + why;
-    } else {
-      view.reachable = true;
-      view.q = ik.q;
-      plan.waypoints.push_back(ik.q);
-      seed = ik.q;
     }
     if (!view.reachable) plan.skipped.push_back(view.reason);
     plan.views.push_back(view);

@@ -45,6 +45,12 @@ struct ViewPlanOptions {
   double clearance_m = 0.02;  // from the table and the phantom's box
   int samples_per_segment = 20;
   IkOptions ik;
+  // Tried in turn when IK fails from the previous view and from q_start (e.g. the board's
+  // posture): DLS IK can stall at a joint limit from a far seed.
+  std::vector<model::JointVector> extra_ik_seeds;
+  // Rolls about the optical axis tried in turn (fusion does not care about the roll, the arm's
+  // joint limits do): the first roll and seed whose IK converges and whose move is clear wins.
+  std::vector<double> roll_candidates_deg = {0, 30, -30, 60, -60, 90, -90, 135, -135, 180};
 };
 
 struct PlannedView {
@@ -61,7 +67,8 @@ struct ViewPlan {
   std::vector<std::string> skipped;           // one line per skipped view or blocked segment
 };
 
-// The camera pose (optical frame) of one orbit view; x-axis along the orbit's tangent.
+// The camera pose (optical frame) of one orbit view; x-axis along the orbit's tangent (before
+// any roll the planner adds).
 Eigen::Isometry3d orbitCameraPose(const Eigen::Vector3d& centre, const Eigen::Vector3d& normal,
                                   double tilt_rad, double distance_m, double azimuth_rad);
 

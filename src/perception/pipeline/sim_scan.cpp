@@ -1,0 +1,139 @@
+#include "perception/pipeline/sim_scan.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "control/model/model_builder.hpp"
+#include "perception/core/pose.hpp"
+#include "perception/fusion/marching_tetrahedra.hpp"
+#include "perception/scene/rgbd_renderer.hpp"
+
+namespace ius::perception {
+namespace {
+
+Eigen::Isometry3d lookDown(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
+  const Eigen::Vector3d z = (target - eye).normalized();
+  Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitY());
+  if (x.norm() < 1e-6) x = Eigen::Vector3d::UnitX();
+  x.normalize();
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() << x, z.cross(x), z;
+  pose.translation() = eye;
+  return pose;
+}
+
+// The obstacle the arm keeps clear of: the fusion ROI's box (the phantom lies inside it).
+Obstacles obstaclesFrom(const PlaneEstimate& plane, const TsdfRoi& roi) {
+  Obstacles o;
+  o.table_point = plane.centre;
+  o.table_normal = plane.normal;
+  for (int corner = 0; corner < 8; ++corner) {
+    const Eigen::Vector3d unit(corner & 1, (corner >> 1) & 1, (corner >> 2) & 1);
+    o.phantom_box.extend(roi.base_T_grid * Eigen::Vector3d(unit.cwiseProduct(roi.size_m)));
+  }
+  return o;
+}
+
+}  // namespace
+
+SimScanResult runSimScan(const board::Board& board, const SimScanOptions& o) {
+  if (!board.camera) throw std::invalid_argument("board has no sensors.camera section");
+  if (!board.markers) throw std::invalid_argument("board has no sensors.markers section");
+  SimScanResult result;
+  const SimScene scene(simWorkCell(board, o.work_cell));
+  const CameraIntrinsics k = intrinsicsFromBoard(*board.camera);
+  RenderOptions render_options;
+  render_options.threads = o.render_threads;
+  const RgbdRenderer renderer(scene, k, noiseFromBoard(*board.camera), render_options);
+  result.true_centre = scene.markerCentre();
+  result.true_normal = scene.config().table_normal;
+
+  const model::Model robot = model::buildModel(board);
+  const model::FrameIndex cam = model::frameIndex(robot, "camera");
+  if (cam < 0) throw std::invalid_argument("board has no robot.frames.camera");
+  model::Data data;
+  // Renders what the camera really sees at q; the frame carries the pose the pipeline believes.
+  auto capture = [&](const model::JointVector& q, std::uint64_t seed) {
+    model::forwardKinematics(robot, data, q);
+    const Eigen::Isometry3d believed = toIsometry(model::framePose(robot, data, cam));
+    const RenderedFrame r = renderer.render(believed * o.mount_error, seed);
+    return RgbdFrame{r.color, r.depth, board.camera->depth_unit_m, 0.0, believed};
+  };
+
+  // 1. Survey and localisation.
+  const Eigen::Vector3d guess = o.work_cell.base_T_phantom.translation();
+  const Eigen::Vector3d eye = guess + Eigen::Vector3d(-o.survey_setback_m, 0, o.survey_height_m);
+  const model::JointVector posture = board.gains.nullspace.posture;
+  const IkResult survey = solveIk(robot, data, cam, lookDown(eye, guess), posture, o.views.ik);
+  if (!survey.converged) {
+    std::ostringstream m;
+    m << "survey pose unreachable (IK position error " << survey.position_error_m * 1e3 << " mm)";
+    throw std::runtime_error(m.str());
+  }
+  const MarkerPlaneLocaliser localiser(k, markerOptionsFromBoard(*board.markers));
+  result.plane = localiser.localise(capture(survey.q, o.seed * 1000));
+  result.centre_error_m = (result.plane.centre - result.true_centre).norm();
+  result.normal_error_deg =
+      std::acos(std::min(1.0, result.plane.normal.dot(result.true_normal))) * 180.0 / M_PI;
+
+  // 2. The fusion ROI: the marker quad shrunk to the markers' inner edges.
+  std::vector<Eigen::Vector3d> corners;
+  for (const auto& m : result.plane.markers)
+    corners.insert(corners.end(), m.corners.begin(), m.corners.end());
+  RoiBounds bounds = o.roi;
+  bounds.margin_m -= board.markers->size_m;
+  result.roi = roiFromMarkerQuad(corners, result.plane.centre, result.plane.normal, bounds);
+
+  // 3. Views, clear of the table and of the ROI box.
+  ViewPlanOptions view_options = o.views;
+  view_options.extra_ik_seeds.push_back(posture);
+  result.plan = planOrbit(robot, "camera", result.plane.centre, result.plane.normal,
+                          obstaclesFrom(result.plane, result.roi), survey.q, view_options);
+  if (result.plan.waypoints.size() < 2) {
+    throw std::runtime_error("no orbit view reachable: " +
+                             (result.plan.skipped.empty() ? "" : result.plan.skipped.front()));
+  }
+
+  // 4. Capture and fuse.
+  TsdfVolume volume(result.roi, o.tsdf);
+  for (size_t i = 1; i < result.plan.waypoints.size(); ++i) {
+    RgbdFrame frame = capture(result.plan.waypoints[i], o.seed * 1000 + i);
+    frame.timestamp_s = double(i);
+    volume.integrate(frame, k);
+    ++result.frames_fused;
+  }
+  const Mesh raw = extractSurface(volume);
+  result.raw_triangles = static_cast<int>(raw.triangles.size());
+  CleaningOptions cleaning;
+  cleaning.plane_point = result.plane.centre;
+  cleaning.plane_normal = result.plane.normal;
+  cleaning.table_band_m = o.table_band_m;
+  cleaning.triangle_budget = o.triangle_budget;
+  result.mesh = cleanPhantomMesh(raw, cleaning, &result.cleaning);
+
+  const Eigen::Vector3d c = result.true_centre, n = result.true_normal;
+  result.error = meshError(result.mesh, scene.config().phantom,
+                           [&](const Eigen::Vector3d& p) { return (p - c).dot(n) > 0.003; });
+  return result;
+}
+
+std::string SimScanResult::report() const {
+  std::ostringstream s;
+  s.precision(4);
+  s << "plane: centre [" << plane.centre.transpose() << "] m, normal [" << plane.normal.transpose()
+    << "], corner residual rms " << plane.rms_residual_m * 1e3 << " mm\n";
+  s << "plane vs ground truth: centre " << centre_error_m * 1e3 << " mm, normal "
+    << normal_error_deg << " deg\n";
+  const int reached = static_cast<int>(plan.waypoints.size()) - 1;
+  s << "views: " << reached << " reached, " << plan.views.size() - size_t(reached) << " skipped; "
+    << frames_fused << " frames fused\n";
+  for (const auto& why : plan.skipped) s << "  skipped: " << why << "\n";
+  s << "mesh: " << mesh.triangles.size() << " triangles, " << mesh.vertices.size()
+    << " vertices (raw " << raw_triangles << "); " << cleaning.summary() << "\n";
+  s << "mesh vs ground truth: rms " << error.rms_m * 1e3 << " mm, p95 " << error.p95_m * 1e3
+    << " mm, max " << error.max_m * 1e3 << " mm, coverage(2 mm) " << error.coverage * 100 << " %\n";
+  return s.str();
+}
+
+}  // namespace ius::perception
