@@ -6,7 +6,7 @@ ius_add_library(ius_perception
   SOURCES core/camera_intrinsics.cpp core/aruco_dictionary.cpp
           scene/triangle_bvh.cpp scene/sim_scene.cpp scene/rgbd_renderer.cpp
           localise/plane_fit.cpp localise/marker_plane.cpp
-          fusion/tsdf_volume.cpp fusion/marching_tetrahedra.cpp fusion/mesh_cleaning.cpp
+          fusion/tsdf_volume.cpp fusion/marching_cubes.cpp fusion/mesh_cleaning.cpp
           fusion/mesh_error.cpp fusion/fusion_roi.cpp scene/sim_work_cell.cpp
           calib/aruco_grid_board.cpp calib/hand_eye.cpp
   PUBLIC_LIBS ius_geometry Eigen3::Eigen ${OpenCV_LIBS} Threads::Threads)

@@ -3,7 +3,7 @@
 #include <filesystem>
 
 #include "perception/fusion/fusion_roi.hpp"
-#include "perception/fusion/marching_tetrahedra.hpp"
+#include "perception/fusion/marching_cubes.hpp"
 #include "perception/fusion/mesh_cleaning.hpp"
 #include "perception/fusion/mesh_error.hpp"
 #include "perception/fusion/tsdf_volume.hpp"

@@ -6,7 +6,7 @@
 
 #include "control/model/model_builder.hpp"
 #include "perception/core/pose.hpp"
-#include "perception/fusion/marching_tetrahedra.hpp"
+#include "perception/fusion/marching_cubes.hpp"
 #include "perception/scene/rgbd_renderer.hpp"
 
 namespace ius::perception {
