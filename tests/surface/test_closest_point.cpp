@@ -39,16 +39,48 @@ struct BruteForce {
   Vector3d point;
 };
 
-BruteForce bruteForce(const geometry::TriangleMesh& mesh, const Vector3d& p) {
-  BruteForce best{std::numeric_limits<double>::infinity(), Vector3d::Zero()};
-  for (const auto& t : mesh.triangles) {
-    const Vector3d x = referenceClosest(p, mesh.vertices[static_cast<std::size_t>(t[0])],
-                                        mesh.vertices[static_cast<std::size_t>(t[1])],
-                                        mesh.vertices[static_cast<std::size_t>(t[2])]);
-    const double d = (p - x).norm();
-    if (d < best.distance) best = {d, x};
+// Exhaustive search over all triangles with the reference above. To stay fast (also under
+// ASan) a triangle is skipped only when its bounding sphere proves it cannot be closer.
+class BruteForceMesh {
+ public:
+  explicit BruteForceMesh(const geometry::TriangleMesh& mesh) : mesh_(mesh) {
+    for (const auto& t : mesh.triangles) {
+      const Vector3d& a = mesh.vertices[static_cast<std::size_t>(t[0])];
+      const Vector3d& b = mesh.vertices[static_cast<std::size_t>(t[1])];
+      const Vector3d& c = mesh.vertices[static_cast<std::size_t>(t[2])];
+      const Vector3d centre = (a + b + c) / 3.0;
+      centres_.push_back(centre);
+      radii_.push_back(std::max({(a - centre).norm(), (b - centre).norm(), (c - centre).norm()}) *
+                       (1 + 1e-12));
+    }
   }
-  return best;
+  // `hint` is any triangle; its distance is only an initial upper bound.
+  BruteForce closest(const Vector3d& p, int hint) const {
+    BruteForce best{std::numeric_limits<double>::infinity(), Vector3d::Zero()};
+    const auto test = [&](std::size_t i) {
+      const auto& t = mesh_.triangles[i];
+      const Vector3d x = referenceClosest(p, mesh_.vertices[static_cast<std::size_t>(t[0])],
+                                          mesh_.vertices[static_cast<std::size_t>(t[1])],
+                                          mesh_.vertices[static_cast<std::size_t>(t[2])]);
+      const double d = (p - x).norm();
+      if (d < best.distance) best = {d, x};
+    };
+    if (hint >= 0) test(static_cast<std::size_t>(hint));
+    for (std::size_t i = 0; i < mesh_.triangles.size(); ++i) {
+      if ((p - centres_[i]).norm() - radii_[i] > best.distance) continue;
+      test(i);
+    }
+    return best;
+  }
+
+ private:
+  const geometry::TriangleMesh& mesh_;
+  std::vector<Vector3d> centres_;
+  std::vector<double> radii_;
+};
+
+BruteForce bruteForce(const geometry::TriangleMesh& mesh, const Vector3d& p) {
+  return BruteForceMesh(mesh).closest(p, -1);
 }
 
 double uniform(std::mt19937_64& rng, double lo, double hi) {
@@ -137,13 +169,14 @@ TEST_CASE("BVH query equals brute force within 1e-9 m on 100,000 queries") {
   int queries = 0;
   for (const auto& mesh : meshes) {
     const auto model = build(mesh);
+    const BruteForceMesh brute(model->mesh);
     surface::QueryScratch warm;  // consecutive queries: exercises the warm start
     for (int i = 0; i < 25000; ++i) {
       const Vector3d p = queryPoint(*model, rng, i);
       surface::QueryScratch cold;
       surface::SurfacePoint out;
       REQUIRE(surface::closestPoint(*model, (i % 2) ? warm : cold, p, out));
-      const BruteForce reference = bruteForce(model->mesh, p);
+      const BruteForce reference = brute.closest(p, out.triangle);
       const double distance = (p - out.point).norm();
       INFO("query " << i << " p " << p.transpose());
       REQUIRE(std::abs(distance - reference.distance) <= 1e-9);
