@@ -1,6 +1,11 @@
 #include <catch2/catch.hpp>
 
+#include <filesystem>
+#include <fstream>
 #include <random>
+#include <sstream>
+
+#include <unistd.h>
 
 #include "board/board.hpp"
 #include "control/model/model_builder.hpp"
@@ -129,4 +134,37 @@ TEST_CASE("Hand-eye on the sim: known mount error recovered within 1 mm and 0.2 
   REQUIRE_THAT(yaml, Catch::StartsWith("# hand-eye over"));
   const board::Offset off = offsetFromIsometry(r.flange_T_camera);
   REQUIRE((model::rotationFromRpy(off.rpy) - r.flange_T_camera.linear()).norm() < 1e-9);
+}
+
+TEST_CASE("The camera line pastes into board.yaml and loads back as the calibrated mount") {
+  namespace fs = std::filesystem;
+  const fs::path source = fs::path(IUS_BOARDS_DIR) / "sim";
+  const fs::path dir =
+      fs::temp_directory_path() / ("ius_handeye_board_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  fs::copy_file(source / "panda.urdf", dir / "panda.urdf", fs::copy_options::overwrite_existing);
+  const Eigen::Isometry3d mount =
+      perturbation(Eigen::Vector3d(0.01, -0.02, 0.03), Eigen::Vector3d(0.0761, -0.0012, 0.0468));
+  const std::string line = toolFrameYaml("camera", mount, "calibrated\nover 12 poses");
+  std::ifstream in(source / "board.yaml");
+  std::ofstream out(dir / "board.yaml");
+  int replaced = 0;
+  for (std::string l; std::getline(in, l);) {
+    if (l.find("    camera:    {xyz:") == 0) {
+      // Paste: the comment and frame lines, indented as the frames block.
+      std::istringstream pasted(line);
+      for (std::string p; std::getline(pasted, p);) out << "    " << p << '\n';
+      ++replaced;
+    } else {
+      out << l << '\n';
+    }
+  }
+  out.close();
+  REQUIRE(replaced == 1);
+  const board::Board b = board::loadBoard(dir);
+  const board::ToolFrame* camera = b.frame("camera");
+  REQUIRE(camera);
+  REQUIRE((camera->on_flange.xyz - mount.translation()).norm() < 1e-6);
+  REQUIRE((model::rotationFromRpy(camera->on_flange.rpy) - mount.linear()).norm() < 1e-5);
+  fs::remove_all(dir);
 }
