@@ -100,6 +100,9 @@ TEST_CASE("V4L2 buffers decode with the driver's row stride") {
   REQUIRE_NOTHROW(decodeFrame(z16, padded.data(), minimum));
   REQUIRE_THROWS_WITH(decodeFrame(z16, padded.data(), minimum - 1),
                       Catch::Contains("Z16 buffer has " + std::to_string(minimum - 1) + " bytes"));
+  const ImageFormat empty{V4L2_PIX_FMT_Z16, 0, 0, 0, 0};
+  REQUIRE_THROWS_WITH(decodeFrame(empty, padded.data(), padded.size()),
+                      Catch::Contains("Z16 format size 0x0 is not positive"));
   const ImageFormat grey{V4L2_PIX_FMT_GREY, w, h, std::uint32_t(w), std::uint32_t(w * h)};
   REQUIRE_THROWS_WITH(decodeFrame(grey, padded.data(), padded.size()),
                       Catch::Contains("GREY is not decodable"));

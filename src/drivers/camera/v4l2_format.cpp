@@ -1,5 +1,6 @@
 #include "drivers/camera/v4l2_format.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
@@ -140,10 +141,15 @@ cv::Mat decodeFrame(const ImageFormat& format, const std::uint8_t* data, std::si
     }
     return bgr;
   }
+  if (format.width <= 0 || format.height <= 0) {
+    throw std::invalid_argument(std::string(toString(*pixel)) + " format size " +
+                                std::to_string(format.width) + "x" + std::to_string(format.height) +
+                                " is not positive");
+  }
   const std::size_t row = std::size_t(format.width) * bytesPerPixel(*pixel);
   const std::size_t stride = std::max<std::size_t>(format.bytes_per_line, row);
   const std::size_t needed = stride * (format.height - 1) + row;
-  if (format.height <= 0 || bytes_used < needed) {
+  if (bytes_used < needed) {
     throw std::invalid_argument(
         std::string(toString(*pixel)) + " buffer has " + std::to_string(bytes_used) + " bytes, " +
         std::to_string(format.width) + "x" + std::to_string(format.height) + " with stride " +

@@ -1,5 +1,6 @@
 #include "perception/calib/aruco_grid_board.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
