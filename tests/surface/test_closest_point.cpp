@@ -304,15 +304,57 @@ TEST_CASE("derivatives with respect to p match finite differences on faces, edge
     const int feature = static_cast<int>(out.feature);
     ++checked[feature];
     INFO("feature " << feature << " p " << p.transpose());
+    // d is exact everywhere. The interpolated fields' derivatives are exact inside a face; on
+    // edges and vertices they are blended from the adjacent faces (see the next test), so
+    // there they are checked against the faces, not against the finite differences.
+    REQUIRE((out.dd_dp - numeric.dd).norm() < 1e-6);
+    if (out.feature != surface::SurfaceFeature::kFace) continue;
     // Normal and tangent derivatives scale with 1/edge length (~5 mm): ~200 per metre.
     REQUIRE((out.ds_dp - numeric.ds).norm() < 1e-6);
-    REQUIRE((out.dd_dp - numeric.dd).norm() < 1e-6);
     REQUIRE((out.dnormal_dp - numeric.dnormal).norm() < 1e-5 * (1 + out.dnormal_dp.norm()));
     REQUIRE((out.dtangent1_dp - numeric.dtangent).norm() < 1e-5 * (1 + out.dtangent1_dp.norm()));
   }
   CHECK(checked[0] > 1000);
   CHECK(checked[1] > 100);
   CHECK(checked[2] > 30);
+}
+
+TEST_CASE("derivatives stay continuous where the closest point moves between faces, edges and "
+          "vertices") {
+  // A probe path over the folded dome at 10 um steps, above and inside the surface. Where the
+  // closest point leaves a face for an edge or vertex, the exact derivative of the closest-point
+  // map loses its across-feature part (ds/dp drops from ~rank 2 to rank 1 or 0); the blended
+  // derivatives must change only as much as the neighbouring faces' derivatives differ.
+  const auto model = build(testDome(16));
+  surface::QueryScratch scratch;
+  int features_seen[3] = {0, 0, 0};
+  double largest_ds_step = 0.0, largest_normal_step = 0.0;
+  for (const double height : {0.003, -0.002}) {
+    surface::SurfacePoint previous;
+    bool have_previous = false;
+    for (double x = -0.02; x <= 0.02; x += 1e-5) {
+      const Vector3d above(x, 0.003, 0.0);
+      surface::SurfacePoint on;
+      REQUIRE(surface::closestPoint(*model, scratch, above + Vector3d(0, 0, 1.0), on));
+      surface::SurfacePoint out;
+      REQUIRE(surface::closestPoint(*model, scratch, on.point + height * on.normal, out));
+      ++features_seen[static_cast<int>(out.feature)];
+      if (have_previous) {
+        largest_ds_step = std::max(largest_ds_step, (out.ds_dp - previous.ds_dp).norm());
+        largest_normal_step =
+            std::max(largest_normal_step, (out.dnormal_dp - previous.dnormal_dp).norm());
+      }
+      previous = out;
+      have_previous = true;
+    }
+  }
+  INFO("faces " << features_seen[0] << ", edges " << features_seen[1] << ", vertices "
+                << features_seen[2]);
+  CHECK(features_seen[1] > 50);  // the path does cross edge regions
+  // ds/dp is ~1 (metres of s per metre of p, rank 2): the exact derivative drops to rank 1 on an
+  // edge and to 0 at a vertex, a step of ~1.4. Blending leaves the vertex-to-edge transitions.
+  CHECK(largest_ds_step < 0.6);
+  INFO("largest one-step change of dnormal/dp " << largest_normal_step << " 1/m");
 }
 
 TEST_CASE("frame outputs are consistent") {

@@ -23,6 +23,35 @@ inline const Vec3& corner(const SurfaceModel& model, int t, int k) {
       .vertices[static_cast<std::size_t>(model.mesh.triangles[static_cast<std::size_t>(t)][k])];
 }
 
+// Derivatives with respect to p of the fields interpolated over the mesh (vertex normals m,
+// chart directions u, chart coordinates s), accumulated over one or more faces.
+struct FieldDerivatives {
+  Eigen::Matrix3d dm = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d du = Eigen::Matrix3d::Zero();
+  Eigen::Matrix<double, 2, 3> ds = Eigen::Matrix<double, 2, 3>::Zero();
+};
+
+// Adds weight x the derivatives of the linear interpolants over triangle t for a closest point
+// moving inside it: grad lambda_k = n x (v_k+2 - v_k+1) / (2A).
+void addFaceDerivatives(const SurfaceModel& model, int t, double weight, FieldDerivatives& out) {
+  const Eigen::Vector3i& tri = model.mesh.triangles[static_cast<std::size_t>(t)];
+  const Vec3 v[3] = {corner(model, t, 0), corner(model, t, 1), corner(model, t, 2)};
+  const Vec3 n2a = (v[1] - v[0]).cross(v[2] - v[0]);  // normal * twice the area
+  const double scale = weight / n2a.squaredNorm();
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::RowVector3d gradient =
+        (n2a.cross(v[(k + 2) % 3] - v[(k + 1) % 3]) * scale).transpose();
+    const std::size_t vk = static_cast<std::size_t>(tri[k]);
+    out.dm.noalias() += model.vertex_normals[vk] * gradient;
+    out.du.noalias() += model.chart.direction1[vk] * gradient;
+    out.ds.noalias() += model.chart.s[vk] * gradient;
+  }
+}
+
+inline double angleBetween(const Vec3& a, const Vec3& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
 }  // namespace
 
 TriangleClosestPoint closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b,
@@ -170,34 +199,17 @@ bool closestPoint(const SurfaceModel& model, QueryScratch& scratch, const Vec3& 
   const Vec3 diff = p - best_hit.point;
   const double distance = diff.norm();
   Vec3 pseudo_normal;
-  Eigen::Matrix3d bary_gradient;  // row k: d barycentric_k / d p
   switch (best_hit.feature) {
-    case SurfaceFeature::kFace: {
+    case SurfaceFeature::kFace:
       pseudo_normal = model.face_normals[static_cast<std::size_t>(t)];
-      const Vec3 v[3] = {corner(model, t, 0), corner(model, t, 1), corner(model, t, 2)};
-      const Vec3 n2a = (v[1] - v[0]).cross(v[2] - v[0]);  // normal * twice the area
-      const double inv = 1.0 / n2a.squaredNorm();
-      // grad lambda_k = n x (v_k+2 - v_k+1) / (2A), written with the unnormalised normal.
-      for (int k = 0; k < 3; ++k) {
-        bary_gradient.row(k) = (n2a.cross(v[(k + 2) % 3] - v[(k + 1) % 3]) * inv).transpose();
-      }
       break;
-    }
-    case SurfaceFeature::kEdge: {
-      const int k = best_hit.feature_index;
+    case SurfaceFeature::kEdge:
       pseudo_normal = model.edge_normals[static_cast<std::size_t>(
-          model.triangle_edges[static_cast<std::size_t>(t)][k])];
-      const Vec3 e = corner(model, t, (k + 1) % 3) - corner(model, t, k);
-      const Vec3 g = e / e.squaredNorm();
-      bary_gradient.setZero();
-      bary_gradient.row(k) = -g.transpose();
-      bary_gradient.row((k + 1) % 3) = g.transpose();
+          model.triangle_edges[static_cast<std::size_t>(t)][best_hit.feature_index])];
       break;
-    }
     case SurfaceFeature::kVertex:
     default:
       pseudo_normal = model.vertex_normals[static_cast<std::size_t>(tri[best_hit.feature_index])];
-      bary_gradient.setZero();
       break;
   }
   const double sign = pseudo_normal.dot(diff) >= 0.0 ? 1.0 : -1.0;
@@ -219,21 +231,63 @@ bool closestPoint(const SurfaceModel& model, QueryScratch& scratch, const Vec3& 
   Vec3 m = Vec3::Zero();
   Vec3 u = Vec3::Zero();
   Eigen::Vector2d s = Eigen::Vector2d::Zero();
-  Eigen::Matrix3d dm = Eigen::Matrix3d::Zero();
-  Eigen::Matrix3d du = Eigen::Matrix3d::Zero();
-  Eigen::Matrix<double, 2, 3> ds = Eigen::Matrix<double, 2, 3>::Zero();
   for (int k = 0; k < 3; ++k) {
     const std::size_t vk = static_cast<std::size_t>(tri[k]);
-    const Vec3& nk = model.vertex_normals[vk];
-    const Vec3& ck = model.chart.direction1[vk];
-    const Eigen::Vector2d& sk = model.chart.s[vk];
-    m += lambda[k] * nk;
-    u += lambda[k] * ck;
-    s += lambda[k] * sk;
-    dm.noalias() += nk * bary_gradient.row(k);
-    du.noalias() += ck * bary_gradient.row(k);
-    ds.noalias() += sk * bary_gradient.row(k);
+    m += lambda[k] * model.vertex_normals[vk];
+    u += lambda[k] * model.chart.direction1[vk];
+    s += lambda[k] * model.chart.s[vk];
   }
+  // Their derivatives: exact inside a face. On an edge or a vertex the exact derivative keeps
+  // only the part along the feature (none at a vertex), so J_rho would jump where the closest
+  // point leaves a face; there the adjacent faces' derivatives are blended by the direction of
+  // p instead, which equals each face's own derivative on the boundary of its face region.
+  FieldDerivatives fields;
+  const Vec3 outward = out.dd_dp;
+  switch (best_hit.feature) {
+    case SurfaceFeature::kFace:
+      addFaceDerivatives(model, t, 1.0, fields);
+      break;
+    case SurfaceFeature::kEdge: {
+      const int edge =
+          model.triangle_edges[static_cast<std::size_t>(t)][best_hit.feature_index];
+      const Eigen::Vector2i& sides = model.edge_triangles[static_cast<std::size_t>(edge)];
+      const int other = sides[0] == t ? sides[1] : sides[0];
+      if (other < 0) {
+        addFaceDerivatives(model, t, 1.0, fields);
+        break;
+      }
+      const double to_t = angleBetween(outward, model.face_normals[static_cast<std::size_t>(t)]);
+      const double to_other =
+          angleBetween(outward, model.face_normals[static_cast<std::size_t>(other)]);
+      const double w = to_t + to_other > 1e-12 ? to_t / (to_t + to_other) : 0.5;
+      addFaceDerivatives(model, t, 1.0 - w, fields);
+      addFaceDerivatives(model, other, w, fields);
+      break;
+    }
+    case SurfaceFeature::kVertex:
+    default: {
+      // Inverse-square angular weights over the vertex's triangles: the nearest face normal
+      // dominates as p approaches that face's region.
+      const std::size_t v = static_cast<std::size_t>(tri[best_hit.feature_index]);
+      const int begin = model.vertex_triangle_offsets[v];
+      const int end = model.vertex_triangle_offsets[v + 1];
+      double total = 0.0;
+      for (int i = begin; i < end; ++i) {
+        const int f = model.vertex_triangles[static_cast<std::size_t>(i)];
+        const double angle = angleBetween(outward, model.face_normals[static_cast<std::size_t>(f)]);
+        total += 1.0 / (angle * angle + 1e-8);
+      }
+      for (int i = begin; i < end; ++i) {
+        const int f = model.vertex_triangles[static_cast<std::size_t>(i)];
+        const double angle = angleBetween(outward, model.face_normals[static_cast<std::size_t>(f)]);
+        addFaceDerivatives(model, f, 1.0 / (angle * angle + 1e-8) / total, fields);
+      }
+      break;
+    }
+  }
+  const Eigen::Matrix3d& dm = fields.dm;
+  const Eigen::Matrix3d& du = fields.du;
+  const Eigen::Matrix<double, 2, 3>& ds = fields.ds;
   const double m_norm = m.norm();
   const Vec3 normal = m / m_norm;
   const Eigen::Matrix3d normal_projector =

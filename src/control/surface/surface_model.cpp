@@ -117,16 +117,36 @@ SurfaceBuildResult buildSurfaceModel(geometry::TriangleMesh mesh,
       std::size_t j = i;
       Eigen::Vector3d sum = Eigen::Vector3d::Zero();
       const int edge = static_cast<int>(model->edge_normals.size());
+      Eigen::Vector2i sides(-1, -1);
       while (j < half_edges.size() && half_edges[j].key == half_edges[i].key) {
         sum += model->face_normals[half_edges[j].triangle];
         model->triangle_edges[half_edges[j].triangle][static_cast<int>(half_edges[j].slot)] = edge;
+        sides[j == i ? 0 : 1] = static_cast<int>(half_edges[j].triangle);
         ++j;
       }
+      model->edge_triangles.push_back(sides);
       // Opposite faces folded onto each other cancel; fall back to the first face's normal.
       model->edge_normals.push_back(sum.norm() > 1e-12
                                         ? Eigen::Vector3d(sum.normalized())
                                         : model->face_normals[half_edges[i].triangle]);
       i = j;
+    }
+
+    // Triangles around each vertex (CSR), by counting then filling.
+    model->vertex_triangle_offsets.assign(n + 1, 0);
+    for (const Eigen::Vector3i& tri : mesh.triangles) {
+      for (int k = 0; k < 3; ++k) ++model->vertex_triangle_offsets[static_cast<std::size_t>(tri[k]) + 1];
+    }
+    for (std::size_t v = 0; v < n; ++v) {
+      model->vertex_triangle_offsets[v + 1] += model->vertex_triangle_offsets[v];
+    }
+    model->vertex_triangles.resize(3 * m);
+    std::vector<int> fill(model->vertex_triangle_offsets.begin(), model->vertex_triangle_offsets.end() - 1);
+    for (std::size_t t = 0; t < m; ++t) {
+      for (int k = 0; k < 3; ++k) {
+        model->vertex_triangles[static_cast<std::size_t>(fill[static_cast<std::size_t>(mesh.triangles[t][k])]++)] =
+            static_cast<int>(t);
+      }
     }
 
     model->build_timings.normals_ms = millisecondsSince(build_start);

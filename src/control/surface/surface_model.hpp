@@ -47,6 +47,13 @@ struct SurfaceModel {
   std::vector<Eigen::Vector3d> edge_normals;    // unit pseudo-normal, per undirected edge
   // Per triangle, the edge index of its local edges (v0 v1), (v1 v2), (v2 v0).
   std::vector<Eigen::Vector3i> triangle_edges;
+  // Per edge, its two triangles (the second is -1 on the mesh boundary), and per vertex its
+  // triangles (CSR: vertex_triangles[vertex_triangle_offsets[v] .. offsets[v + 1]]). The query
+  // blends the neighbouring faces' derivatives with them where the closest point is on an edge
+  // or a vertex.
+  std::vector<Eigen::Vector2i> edge_triangles;
+  std::vector<int> vertex_triangle_offsets;
+  std::vector<int> vertex_triangles;
   SurfaceChart chart;
   std::shared_ptr<const SurfaceBvh> bvh;  // model frame = base frame; leaves hold one triangle
   std::vector<BvhBox> bvh_boxes;          // bvh_boxes[i] mirrors bvh->getBV(i).bv.obb

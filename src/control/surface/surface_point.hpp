@@ -25,7 +25,10 @@ struct SurfacePoint {
   // direction of s1 projected on the tangent plane. Continuous like the normal.
   Eigen::Matrix3d frame = Eigen::Matrix3d::Identity();
   Eigen::Vector2d s = Eigen::Vector2d::Zero();  // chart coordinates (m)
-  // Exact derivatives with respect to the query point p, for J_rho:
+  // Derivatives with respect to the query point p, for J_rho. dd_dp is exact. The others are
+  // exact while the closest point is inside a face; on an edge or a vertex they are blended from
+  // the adjacent faces' derivatives (by the direction of p), since the exact ones lose their
+  // across-feature part there and J_rho would jump when the probe crosses an edge:
   Eigen::Matrix<double, 2, 3> ds_dp = Eigen::Matrix<double, 2, 3>::Zero();
   Eigen::Vector3d dd_dp = Eigen::Vector3d::Zero();         // gradient of signed_distance
   Eigen::Matrix3d dnormal_dp = Eigen::Matrix3d::Zero();    // d normal / d p
