@@ -31,7 +31,9 @@ $(ASAN_DIR)/build.ninja:
 test-asan: $(ASAN_DIR)/build.ninja
 	cmake --build $(ASAN_DIR) -j $(JOBS)
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-	  ctest --test-dir $(ASAN_DIR) -j $(JOBS) --output-on-failure -LE no_sanitizer
+	  ctest --test-dir $(ASAN_DIR) -j $(JOBS) --output-on-failure -LE '^(no_sanitizer|integration)$$'
+# The closed-loop integration suites (label `integration`) simulate seconds of MuJoCo plant per
+# case; instrumented they take over 400 s, so they run in the Release pass only.
 
 bench: deps build
 	$(BUILD_DIR)/tools/bench/ius-bench --board $(BOARD)
