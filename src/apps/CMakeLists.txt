@@ -1,4 +1,17 @@
 # The process mains. Each links the libraries it wires together.
-add_executable(ius-control control/main.cpp control/control_loop.cpp control/mesh_ingest.cpp)
-target_link_libraries(ius-control PRIVATE ius_runtime ius_ipc ius_board ius_geometry)
+# ius-control's RT cycle (ControlLoop), its control work (ControlCore: controller, safety,
+# setpoints, surface) and its robot I/O over CAN, as a library the integration tests link too.
+ius_add_library(ius_control_app
+  SOURCES control/control_loop.cpp control/mesh_ingest.cpp control/control_core.cpp
+          control/can_robot_io.cpp
+  PUBLIC_LIBS ius_runtime ius_ipc ius_board ius_geometry ius_controller ius_safety ius_surface
+              ius_model ius_canopen ius_ft ius_can)
+add_executable(ius-control control/main.cpp)
+target_link_libraries(ius-control PRIVATE ius_control_app)
 install(TARGETS ius-control RUNTIME DESTINATION bin COMPONENT runtime)
+
+if(TARGET ius_bus_sim)
+  add_executable(ius-sim sim/main.cpp)
+  target_link_libraries(ius-sim PRIVATE ius_bus_sim ius_can ius_ipc ius_board)
+  install(TARGETS ius-sim RUNTIME DESTINATION bin COMPONENT runtime)
+endif()

@@ -1,4 +1,9 @@
 ius_add_test(test_closed_loop
-  SOURCES closed_loop_rig.cpp test_closed_loop.cpp
-  LIBS ius_lockstep ius_plant ius_controller ius_safety ius_surface ius_geometry ius_model ius_board
+  SOURCES test_closed_loop.cpp
+  LIBS ius_procedure
+  LABELS integration)
+
+ius_add_test(test_bus_lockstep
+  SOURCES bus_rig.cpp test_bus_lockstep.cpp
+  LIBS ius_bus_sim ius_control_app ius_plant ius_board
   LABELS integration)

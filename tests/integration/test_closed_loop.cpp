@@ -10,11 +10,11 @@
 
 #include <catch2/catch.hpp>
 
-#include "closed_loop_rig.hpp"
+#include "sim/procedure/closed_loop_rig.hpp"
 
-using ius::integration::ClosedLoopRig;
-using ius::integration::Phantom;
-using ius::integration::RigOptions;
+using ius::procedure::ClosedLoopRig;
+using ius::procedure::Phantom;
+using ius::procedure::RigOptions;
 using ius::sim::TraceRow;
 
 namespace {

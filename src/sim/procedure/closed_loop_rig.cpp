@@ -1,4 +1,4 @@
-#include "closed_loop_rig.hpp"
+#include "sim/procedure/closed_loop_rig.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -8,7 +8,7 @@
 #include "geometry/mesh_generators.hpp"
 #include "sim/plant/winkler_contact.hpp"
 
-namespace ius::integration {
+namespace ius::procedure {
 
 const char* toString(Phantom phantom) {
   switch (phantom) {
@@ -197,4 +197,4 @@ double ClosedLoopRig::tissueForceAt(const Eigen::Isometry3d& tcp, double d) {
   return wrench.force.dot(point.normal);
 }
 
-}  // namespace ius::integration
+}  // namespace ius::procedure

@@ -14,7 +14,7 @@
 #include "sim/plant/mesh_tissue.hpp"
 #include "sim/plant/plant.hpp"
 
-namespace ius::integration {
+namespace ius::procedure {
 
 enum class Phantom { kPlane, kSphere, kDome };
 const char* toString(Phantom phantom);
@@ -69,4 +69,4 @@ class ClosedLoopRig {
   Eigen::Vector4d start_ = Eigen::Vector4d::Zero();
 };
 
-}  // namespace ius::integration
+}  // namespace ius::procedure

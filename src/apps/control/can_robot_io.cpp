@@ -1,0 +1,164 @@
+#include "apps/control/can_robot_io.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "drivers/can/virtual_bus.hpp"
+#include "drivers/canopen/board_master_config.hpp"
+#include "drivers/canopen/board_ports.hpp"
+
+namespace ius::apps {
+
+namespace {
+
+std::unique_ptr<can::Port> openPort(const board::Bus& bus, const CanRobotIoOptions& options,
+                                    const can::Clock* clock) {
+  if (bus.driver != board::BusDriver::kVirtual || options.bus_prefix.empty()) {
+    return canopen::openBusPort(bus, clock);
+  }
+  can::VirtualBusOptions vb;
+  vb.rates = can::BitRates{bus.bitrate, bus.fd ? bus.data_bitrate : 0};
+  vb.fd = bus.fd;
+  vb.clock = clock;
+  return std::make_unique<can::VirtualBusPort>(options.bus_prefix + bus.interface, vb);
+}
+
+ft::FtDriverConfig ftConfig(const board::ForceTorqueSensor& sensor) {
+  ft::FtDriverConfig config;
+  config.base_id = sensor.base_id;
+  config.counts_per_force = sensor.counts_per_force;
+  config.counts_per_torque = sensor.counts_per_torque;
+  config.force_range_n = sensor.force_range_n;
+  config.torque_range_nm = sensor.torque_range_nm;
+  return config;
+}
+
+}  // namespace
+
+CanRobotIo::CanRobotIo(const board::Board& board, const CanRobotIoOptions& options)
+    : board_(board),
+      clock_(options.clock ? options.clock : &can::MonotonicClock::instance()),
+      schedule_(canopen::computeBusSchedule(board)) {
+  canopen::requireFeasibleSchedule(schedule_, options.load_limit_pct);
+  for (const board::Bus& bus : board.buses) {
+    const std::vector<int> joints = canopen::drivesOnBus(board, bus.name);
+    const bool ft_here = board.ft && board.ft->bus == bus.name;
+    if (joints.empty()) continue;
+    BusMaster m;
+    m.port = openPort(bus, options, clock_);
+    can::Port* port = m.port.get();
+    if (!options.fault_spec.empty()) {
+      m.faults = std::make_unique<can::FaultInjectingPort>(*port, options.fault_spec, *clock_);
+      port = m.faults.get();
+    }
+    m.master =
+        std::make_unique<canopen::Master>(*port, canopen::masterConfigForBus(board, bus.name));
+    m.joints = joints;
+    m.ft_on_bus = ft_here;
+    if (ft_here) ft_ = std::make_unique<ft::AtiNetFtCanDriver>(*port, ftConfig(*board.ft));
+    masters_.push_back(std::move(m));
+  }
+  for (auto& m : masters_) {
+    m.master->setSafeStateCallback(&CanRobotIo::onEvent, this);
+    if (m.ft_on_bus) m.master->setFrameListener(&CanRobotIo::onFrame, this);
+  }
+  if (board.ft && !ft_) {
+    const board::Bus* bus = board.bus(board.ft->bus);
+    if (bus == nullptr)
+      throw std::invalid_argument("F/T sensor bus '" + board.ft->bus + "' unknown");
+    ft_port_ = openPort(*bus, options, clock_);
+    can::Port* port = ft_port_.get();
+    if (!options.fault_spec.empty()) {
+      ft_faults_ = std::make_unique<can::FaultInjectingPort>(*port, options.fault_spec, *clock_);
+      port = ft_faults_.get();
+    }
+    ft_ = std::make_unique<ft::AtiNetFtCanDriver>(*port, ftConfig(*board.ft));
+    ft_own_bus_ = true;
+  }
+}
+
+CanRobotIo::~CanRobotIo() = default;
+
+void CanRobotIo::onEvent(void* self, const canopen::MasterEventInfo& info) {
+  auto* io = static_cast<CanRobotIo*>(self);
+  io->last_event_ = info;
+  io->events_.fetch_add(1, std::memory_order_relaxed);
+}
+
+void CanRobotIo::onFrame(void* self, const can::Frame& frame, std::int64_t now_ns) {
+  auto* io = static_cast<CanRobotIo*>(self);
+  io->ft_->onFrame(frame, now_ns);
+}
+
+canopen::StartupStatus CanRobotIo::startup() {
+  const std::int64_t now = clock_->nowNs();
+  bool all_ready = true;
+  for (auto& m : masters_) {
+    const canopen::StartupStatus s = m.master->startup(now);
+    if (s == canopen::StartupStatus::kFailed) {
+      error_ = std::string("bus ") + m.port->name() + ": " + m.master->startupError();
+      return s;
+    }
+    all_ready = all_ready && s == canopen::StartupStatus::kReady;
+  }
+  if (ft_own_bus_) ft_->processInputs(now);
+  if (!all_ready) return canopen::StartupStatus::kInProgress;
+  // NMT operational: from now on the cycle runs; read()/sendTorque() bring the drives to
+  // Operation Enabled through the CiA 402 state machine.
+  if (!enabled_goal_) {
+    for (auto& m : masters_) m.master->setGoal(canopen::DriveGoal::kOperationEnabled);
+    enabled_goal_ = true;
+  }
+  return canopen::StartupStatus::kReady;
+}
+
+bool CanRobotIo::ftValid() const {
+  return ft_ && ft_->reading().valid && !ft_->reading().stale && !ft_->reading().saturated;
+}
+
+bool CanRobotIo::read(ipc::RobotStateSample& state) noexcept {
+  const std::int64_t now = clock_->nowNs();
+  bool ok = true;
+  std::int64_t oldest = now;
+  for (auto& m : masters_) {
+    m.master->processInputs(now);
+    for (int d = 0; d < m.master->driveCount(); ++d) {
+      const canopen::JointFeedback& f = m.master->feedback(d);
+      const int j = m.joints[d];
+      state.q[j] = f.position_rad;
+      state.qdot[j] = f.velocity_rad_s;
+      state.tau_measured[j] = f.torque_nm;
+      oldest = std::min(oldest, f.stamp_ns);
+      ok = ok && f.state == canopen::DriveState::kOperationEnabled && !m.master->heartbeatLost(d);
+    }
+  }
+  joints_stamp_s_ = static_cast<double>(oldest) * 1e-9;
+  if (ft_) {
+    if (ft_own_bus_) ft_->processInputs(now);
+    ft_->updateStale(now);
+    const ft::FtReading& r = ft_->reading();
+    // The first sample after start-up (arm at rest, out of contact) is the tare: it removes the
+    // sensor offset and the tool's gravity at that posture.
+    if (!tared_ && r.valid && !r.stale) {
+      ft_->tare();
+      tared_ = true;
+    }
+    for (int k = 0; k < 6; ++k) state.wrench[k] = ft_->reading().wrench[k];
+    ft_stamp_s_ = static_cast<double>(r.stamp_ns) * 1e-9;
+  }
+  return ok;
+}
+
+void CanRobotIo::sendTorque(const std::array<double, 7>& tau) noexcept {
+  const std::int64_t now = clock_->nowNs();
+  for (auto& m : masters_) {
+    if (torque_off_) m.master->setGoal(canopen::DriveGoal::kDisabled);
+    for (int d = 0; d < m.master->driveCount(); ++d) {
+      m.master->setTorque(d, torque_off_ ? 0.0 : tau[m.joints[d]]);
+    }
+    m.master->sendOutputs(now);
+  }
+  if (ft_) ft_->requestSample(now);
+}
+
+}  // namespace ius::apps

@@ -1,0 +1,89 @@
+#pragma once
+// RobotIo over CAN: one CANopen master per board bus with drives, the ATI F/T driver on its bus,
+// all on one clock (the wall clock on hardware, the simulator's shared clock in simulation).
+// Start-up (not RT): the bus schedule is checked first (refused above 70% with the figures),
+// then every master is brought up (NMT, SDO PDO mapping) and the drives to Operation Enabled.
+// Cycle (RT): read() drains the buses (TPDOs -> joint q/qdot/tau in SI units, the F/T reply),
+// sendTorque() queues the CST torques and sends the RPDOs, the SYNCs and the F/T request.
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "apps/control/control_loop.hpp"
+#include "board/board.hpp"
+#include "drivers/can/clock.hpp"
+#include "drivers/can/fault_injecting_port.hpp"
+#include "drivers/canopen/bus_schedule.hpp"
+#include "drivers/canopen/master.hpp"
+#include "drivers/ft/ati_netft_can.hpp"
+
+namespace ius::apps {
+
+struct CanRobotIoOptions {
+  const can::Clock* clock = nullptr;  // nullptr: CLOCK_MONOTONIC
+  std::string bus_prefix;             // virtual buses: prepended to the interface name
+  std::string fault_spec;             // non-empty: every port wrapped in a fault injector
+  double load_limit_pct = 70.0;
+};
+
+class CanRobotIo final : public RobotIo {
+ public:
+  // Opens the ports and checks the schedule: throws canopen::BusOverloadError with the figures,
+  // std::runtime_error for a port, std::invalid_argument for a bad config.
+  CanRobotIo(const board::Board& board, const CanRobotIoOptions& options);
+  ~CanRobotIo() override;
+
+  // Not RT. Call repeatedly (every few hundred us of bus time) until kReady or kFailed.
+  canopen::StartupStatus startup();
+  const std::string& startupError() const { return error_; }
+
+  bool read(ipc::RobotStateSample& state) noexcept override;
+  void sendTorque(const std::array<double, 7>& tau) noexcept override;
+  // Torque off: the drives leave Operation Enabled (after a category-1 stop's braking phase).
+  void disableTorque() noexcept { torque_off_ = true; }
+
+  // Times (s, on the I/O clock) the joints / the F/T were last received.
+  double jointsStampS() const { return joints_stamp_s_; }
+  double ftStampS() const { return ft_stamp_s_; }
+  bool ftValid() const;
+  std::uint64_t masterEvents() const { return events_.load(std::memory_order_relaxed); }
+  const canopen::MasterEventInfo& lastEvent() const { return last_event_; }
+  const canopen::BusSchedule& schedule() const { return schedule_; }
+  int masterCount() const { return static_cast<int>(masters_.size()); }
+  const canopen::Master& master(int i) const { return *masters_[i].master; }
+  const ft::AtiNetFtCanDriver* ftDriver() const { return ft_.get(); }
+  std::int64_t nowNs() const { return clock_->nowNs(); }
+
+ private:
+  struct BusMaster {
+    std::unique_ptr<can::Port> port;
+    std::unique_ptr<can::FaultInjectingPort> faults;
+    std::unique_ptr<canopen::Master> master;
+    std::vector<int> joints;  // board drive index (= joint index) of each master drive
+    bool ft_on_bus = false;
+  };
+  static void onEvent(void* self, const canopen::MasterEventInfo& info);
+  static void onFrame(void* self, const can::Frame& frame, std::int64_t now_ns);
+
+  const board::Board& board_;
+  const can::Clock* clock_;
+  canopen::BusSchedule schedule_;
+  std::vector<BusMaster> masters_;
+  std::unique_ptr<can::Port> ft_port_;  // when the F/T has a bus of its own
+  std::unique_ptr<can::FaultInjectingPort> ft_faults_;
+  std::unique_ptr<ft::AtiNetFtCanDriver> ft_;
+  bool ft_own_bus_ = false;
+  bool enabled_goal_ = false;
+  bool tared_ = false;
+  bool torque_off_ = false;
+  double joints_stamp_s_ = 0.0;
+  double ft_stamp_s_ = 0.0;
+  std::string error_;
+  std::atomic<std::uint64_t> events_{0};
+  canopen::MasterEventInfo last_event_{};
+};
+
+}  // namespace ius::apps

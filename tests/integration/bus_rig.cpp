@@ -1,0 +1,116 @@
+#include "bus_rig.hpp"
+
+#include <unistd.h>
+
+#include <stdexcept>
+
+#include "control/model/model_builder.hpp"
+#include "drivers/can/virtual_bus.hpp"
+
+namespace ius::integration {
+
+namespace {
+int g_rig_counter = 0;
+}
+
+BusRig::BusRig(const board::Board& board, const BusRigOptions& options)
+    : board_(board),
+      prefix_("it" + std::to_string(getpid()) + "_" + std::to_string(g_rig_counter++) + "_") {
+  period_ns_ = static_cast<std::int64_t>(1e9 / board_.control.rate_hz + 0.5);
+  scene_ = sim::makeDomeScene(sim::defaultBaseTPhantom(), 40);
+  surface::SurfaceBuildParams build;
+  build.chart.origin = scene_.crown;
+  build.chart.s1_direction = Eigen::Vector3d::UnitX();
+  build.chart.focus_radius = 0.04;
+  const surface::SurfaceBuildResult built = surface::buildSurfaceModel(scene_.mesh, build);
+  if (!built.ok()) throw std::runtime_error("rig: surface build failed: " + built.error);
+  surface_ = built.model;
+  tissue_ = std::make_unique<sim::MeshTissue>(surface_);
+
+  const model::Model robot = model::buildModel(board_);
+  model::JointVector posture;
+  for (int i = 0; i < 7; ++i) posture[i] = board_.gains.nullspace.posture[i];
+  sim::BusSimOptions sim_options;
+  sim_options.bus_prefix = prefix_;
+  sim_options.tissue = tissue_.get();
+  sim_options.start_q =
+      sim::postureAboveSurface(robot, *surface_, scene_.crown, options.start_height_m, posture);
+  for (const board::Bus& bus : board_.buses) {
+    can::VirtualBusPort::unlink(sim::virtualBusName(bus, prefix_));
+  }
+  sim_ = std::make_unique<sim::BusSimulator>(
+      board_, clock_, [this](std::int64_t t) { clock_.set(t); }, sim_options);
+
+  apps::CanRobotIoOptions io_options;
+  io_options.clock = &clock_;
+  io_options.bus_prefix = prefix_;
+  io_options.fault_spec = options.control_faults;
+  io_ = std::make_unique<apps::CanRobotIo>(board_, io_options);
+  // The mesh perception would publish: the same phantom, handed over through the slot.
+  slot_.publish(surface_);
+  core_ = std::make_unique<apps::ControlCore>(board_, &slot_);
+}
+
+BusRig::~BusRig() {
+  core_.reset();
+  io_.reset();
+  sim_.reset();
+  for (const board::Bus& bus : board_.buses) {
+    can::VirtualBusPort::unlink(sim::virtualBusName(bus, prefix_));
+  }
+}
+
+bool BusRig::startup(int max_ms) {
+  for (int ms = 0; ms < max_ms; ++ms) {
+    const canopen::StartupStatus s = io_->startup();
+    if (s == canopen::StartupStatus::kFailed) {
+      throw std::runtime_error("rig: start-up failed: " + io_->startupError());
+    }
+    if (s == canopen::StartupStatus::kReady) {
+      // The drives go to Operation Enabled through the cycle.
+      for (int c = 0; c < 200; ++c) {
+        cycle();
+        if (sim_->allEnabled() && output_.torque_enabled &&
+            core_->safetyData().state == safety::SafetyState::kNormal && cycle_ > 20) {
+          return true;
+        }
+      }
+      return false;
+    }
+    sim_->advance(period_ns_);
+  }
+  return false;
+}
+
+void BusRig::controlSide() {
+  const bool ok = io_->read(state_);
+  apps::CoreInput in;
+  in.cycle = cycle_;
+  in.time_s = static_cast<double>(clock_.nowNs()) * 1e-9;
+  in.state = &state_;
+  in.joints_ok = ok;
+  in.ft_valid = io_->ftValid();
+  in.joints_stamp_s = io_->jointsStampS();
+  in.ft_stamp_s = io_->ftStampS();
+  core_->step(in, output_);
+  if (!output_.torque_enabled) io_->disableTorque();
+  io_->sendTorque(output_.tau);
+}
+
+void BusRig::cycle() {
+  controlSide();
+  sim_->advance(period_ns_);
+  ++cycle_;
+}
+
+void BusRig::runFor(double seconds) {
+  const auto n = static_cast<std::int64_t>(seconds * board_.control.rate_hz + 0.5);
+  for (std::int64_t i = 0; i < n; ++i) cycle();
+}
+
+double BusRig::holdError() const {
+  const sim::PlantState& s = sim_->plant().state();
+  return (s.q_true - core_->jointTarget()).cwiseAbs().maxCoeff();
+}
+
+}  // namespace ius::integration

@@ -1,0 +1,68 @@
+#pragma once
+// Both sides of the CAN system in one process, on one simulated clock: ius-sim's BusSimulator
+// (plant, drive and F/T emulators) and ius-control's CanRobotIo + ControlCore, over the board's
+// virtual buses (named with a per-rig prefix). Each control period: read -> control -> send,
+// then the simulator runs the bus and the plant for one period.
+#include <memory>
+#include <string>
+
+#include "apps/control/can_robot_io.hpp"
+#include "apps/control/control_core.hpp"
+#include "board/board.hpp"
+#include "control/surface/surface_slot.hpp"
+#include "drivers/can/clock.hpp"
+#include "sim/bus_sim/bus_simulator.hpp"
+#include "sim/bus_sim/phantom_scene.hpp"
+#include "sim/plant/mesh_tissue.hpp"
+
+namespace ius::integration {
+
+struct BusRigOptions {
+  std::string control_faults;  // fault spec on every ius-control port
+  double start_height_m = 0.005;
+};
+
+class BusRig {
+ public:
+  BusRig(const board::Board& board, const BusRigOptions& options);
+  ~BusRig();
+
+  // Brings the masters up; true when every drive is in Operation Enabled within max_ms.
+  bool startup(int max_ms = 3000);
+  // One control period.
+  void cycle();
+  void runFor(double seconds);
+
+  const board::Board& board() const { return board_; }
+  sim::BusSimulator& sim() { return *sim_; }
+  apps::CanRobotIo& io() { return *io_; }
+  apps::ControlCore& core() { return *core_; }
+  const apps::CoreOutput& output() const { return output_; }
+  const ipc::RobotStateSample& state() const { return state_; }
+  std::int64_t cycles() const { return cycle_; }
+  double timeS() const { return static_cast<double>(clock_.nowNs()) * 1e-9; }
+  // Joint error of the hold (truth vs the hold target), max over joints.
+  double holdError() const;
+  // Contact force along the surface normal from the F/T as the monitor sees it (N).
+  double normalForce() const { return output_.normal_force_n; }
+  // Does one cycle's control side (read, step, send) without the simulator (for alloc tests).
+  void controlSide();
+
+ private:
+  board::Board board_;
+  std::string prefix_;
+  can::ManualClock clock_{can::kNsPerS};
+  sim::PhantomScene scene_;
+  std::shared_ptr<const surface::SurfaceModel> surface_;
+  std::unique_ptr<sim::MeshTissue> tissue_;
+  std::unique_ptr<sim::BusSimulator> sim_;
+  std::unique_ptr<apps::CanRobotIo> io_;
+  surface::SurfaceSlot slot_;
+  std::unique_ptr<apps::ControlCore> core_;
+  ipc::RobotStateSample state_;
+  apps::CoreOutput output_;
+  std::int64_t period_ns_ = 1000000;
+  std::int64_t cycle_ = 0;
+};
+
+}  // namespace ius::integration
