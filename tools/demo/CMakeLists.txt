@@ -1,2 +1,2 @@
 add_executable(ius-demo demo_main.cpp)
-target_link_libraries(ius-demo PRIVATE ius_model ius_board)
+target_link_libraries(ius-demo PRIVATE ius_procedure)

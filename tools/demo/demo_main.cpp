@@ -1,65 +1,114 @@
-// ius-demo: the most complete closed loop the project has, on a board (default boards/sim).
-// Today: a joint-space impedance controller with gravity compensation from the model, closing
-// the loop over a forward-dynamics integration of the same model at the board's control rate.
-// It starts away from the board's posture and shows the arm converging to it and holding.
+// ius-demo: the most complete closed loop the project has, on the simulated board.
+// The real RT parts (surface query, setpoints, surface impedance controller, safety monitor)
+// close the loop over the MuJoCo plant with Winkler tissue, in lockstep at the board's rate:
+// contact by ramping d_d, hold, then a short raster at 10 mm/s, on the plane and on the
+// brain-like dome. It prints the figures the control-core issue asks for.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <exception>
 #include <string>
+#include <exception>
 
-#include "board/board.hpp"
-#include "control/model/model_builder.hpp"
+#include "sim/procedure/closed_loop_rig.hpp"
+
+namespace {
+
+using ius::procedure::ClosedLoopRig;
+using ius::procedure::Phantom;
+using ius::procedure::RigOptions;
+
+struct Figures {
+  double hold_force_n = 0.0;
+  double d_error_rms_mm = 0.0;
+  double alignment_rms_deg = 0.0;
+  double max_torque_step_nm = 0.0;
+  double peak_force_n = 0.0;
+  double path_mm = 0.0;
+  int safety_events = 0;
+};
+
+void runUntilIdle(ClosedLoopRig& rig, double settle_s, double limit_s) {
+  auto& loop = rig.loop();
+  const auto max_cycles = static_cast<std::int64_t>(limit_s / loop.period());
+  std::int64_t cycles = 0;
+  while (!rig.setpoints().idle() && cycles < max_cycles) cycles += loop.run(1);
+  loop.runFor(settle_s);
+}
+
+Figures contactAndScan(Phantom phantom, const std::string& board_dir) {
+  RigOptions options;
+  options.phantom = phantom;
+  options.start_height_m = 0.003;
+  options.board_dir = board_dir;
+  ClosedLoopRig rig(options);
+  Figures figures;
+  rig.setpoints().pushDepth(-0.001);
+  runUntilIdle(rig, 0.5, 3.0);
+  for (const auto& row : rig.loop().trace()) figures.safety_events += row.status != 0;
+  const auto& hold = rig.loop().trace();
+  for (std::size_t i = hold.size() - 200; i < hold.size(); ++i) {
+    figures.hold_force_n += hold[i].force.dot(rig.truthPoint(hold[i].tcp).normal) / 200.0;
+  }
+  rig.loop().clearTrace();
+
+  ius::controller::RasterSpec raster;
+  raster.start = rig.start().head<2>();
+  raster.line_length_m = 0.02;
+  raster.line_spacing_m = 0.004;
+  raster.line_count = 2;
+  raster.speed_m_s = 0.01;
+  rig.setpoints().pushRaster(raster);
+  runUntilIdle(rig, 0.0, 8.0);
+  const auto& trace = rig.loop().trace();
+  double sum_d = 0.0, sum_a = 0.0;
+  for (std::size_t i = 0; i < trace.size(); ++i) {
+    const auto& row = trace[i];
+    const auto truth = rig.truthPoint(row.tcp);
+    const double error = truth.signed_distance - row.rho_desired[2];
+    sum_d += error * error;
+    const double angle = std::acos(std::clamp(-row.tcp_axis.dot(truth.normal), -1.0, 1.0));
+    sum_a += angle * angle;
+    figures.peak_force_n = std::max(figures.peak_force_n, row.force.norm());
+    figures.safety_events += row.status != 0;
+    if (i > 0) {
+      figures.max_torque_step_nm =
+          std::max(figures.max_torque_step_nm, (row.tau - trace[i - 1].tau).cwiseAbs().maxCoeff());
+      figures.path_mm += 1e3 * (row.tcp - trace[i - 1].tcp).norm();
+    }
+  }
+  const double n = static_cast<double>(std::max<std::size_t>(trace.size(), 1));
+  figures.d_error_rms_mm = 1e3 * std::sqrt(sum_d / n);
+  figures.alignment_rms_deg = std::sqrt(sum_a / n) * 180.0 / M_PI;
+  return figures;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   std::string board_dir = "boards/sim";
-  for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--board") == 0 && i + 1 < argc) board_dir = argv[++i];
+  for (int i = 1; i + 1 < argc; ++i) {
+    if (std::strcmp(argv[i], "--board") == 0) board_dir = argv[i + 1];
   }
   try {
-    using namespace ius;
-    const board::Board board = board::loadBoard(board_dir);
-    const model::Model model = model::buildModel(board);
-    model::Data data;
-    const double dt = 1.0 / board.control.rate_hz;
-    const model::JointVector target = board.gains.nullspace.posture;
-    const model::JointVector stiffness = board.gains.joint.stiffness;
-
-    model::JointVector q = target + model::JointVector::Constant(0.15);
-    model::JointVector qdot = model::JointVector::Zero();
-    std::printf("ius-demo: board '%s', %.0f Hz, joint impedance + gravity compensation\n",
-                board.name.c_str(), board.control.rate_hz);
-    std::printf("%8s %14s %14s %12s\n", "t [s]", "|q - q_d| [rad]", "|qdot| [rad/s]", "max|tau| [Nm]");
-    const int steps = static_cast<int>(3.0 * board.control.rate_hz);
-    double max_torque = 0.0;
-    for (int k = 0; k <= steps; ++k) {
-      // Controller: tau = K (q_d - q) - D qdot + g(q), D from the damping ratio and M's diagonal.
-      model::forwardKinematics(model, data, q);
-      model::computeMassMatrix(model, data);
-      const model::JointVector gravity = model::computeGravity(model, data);
-      model::JointVector damping;
-      for (int i = 0; i < model::kDof; ++i) {
-        damping[i] = 2.0 * board.gains.joint.damping_ratio * std::sqrt(stiffness[i] * data.mass(i, i));
-      }
-      model::JointVector tau = stiffness.cwiseProduct(target - q) - damping.cwiseProduct(qdot) + gravity;
-      tau = tau.cwiseMax(-board.limits.joints.torque_max).cwiseMin(board.limits.joints.torque_max);
-      max_torque = std::max(max_torque, tau.cwiseAbs().maxCoeff());
-
-      // Plant: M qddot = tau - C qdot - g, semi-implicit Euler.
-      const model::JointVector bias = model::computeCoriolis(model, data, qdot) + gravity;
-      model::factorizeMassMatrix(data);
-      const model::JointVector qddot = data.mass_factor.solve(tau - bias);
-      qdot += dt * qddot;
-      q += dt * qdot;
-      if (k % static_cast<int>(0.25 * board.control.rate_hz) == 0) {
-        std::printf("%8.2f %14.6f %14.6f %12.3f\n", k * dt, (q - target).norm(), qdot.norm(),
-                    tau.cwiseAbs().maxCoeff());
+    std::printf("ius-demo: board 'sim', MuJoCo plant + Winkler tissue, 1 kHz lockstep\n");
+    std::printf("  contact at d_d = -1 mm, hold 0.5 s, raster 2 x 20 mm at 10 mm/s\n\n");
+    std::printf("%-8s %10s %12s %14s %14s %10s %9s %8s\n", "phantom", "hold [N]", "|d-d_d| [mm]",
+                "align RMS [deg]", "max dtau [Nm]", "peak [N]", "path [mm]", "safety");
+    bool plane_ok = false;
+    for (Phantom phantom : {Phantom::kPlane, Phantom::kDome}) {
+      const Figures f = contactAndScan(phantom, board_dir);
+      std::printf("%-8s %10.3f %12.3f %14.3f %14.3f %10.3f %9.1f %8d\n",
+                  ius::procedure::toString(phantom), f.hold_force_n, f.d_error_rms_mm,
+                  f.alignment_rms_deg, f.max_torque_step_nm, f.peak_force_n, f.path_mm,
+                  f.safety_events);
+      if (phantom == Phantom::kPlane) {
+        plane_ok = f.safety_events == 0 && f.d_error_rms_mm <= 0.5 && f.alignment_rms_deg <= 2.0;
       }
     }
-    const double final_error = (q - target).norm();
-    std::printf("result: final joint error %.2e rad, peak torque %.1f Nm -> %s\n", final_error,
-                max_torque, final_error < 1e-3 ? "converged" : "NOT converged");
-    return final_error < 1e-3 ? 0 : 1;
+    std::printf("\n'safety' counts cycles in which the monitor overrode the controller.\n");
+    std::printf("plane scan %s\n", plane_ok ? "within the issue's bounds" : "OUT of bounds");
+    return 0;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "ius-demo: %s\n", error.what());
     return 1;

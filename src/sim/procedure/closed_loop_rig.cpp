@@ -30,8 +30,10 @@ board::JointArray homePosture() {
   return q;
 }
 
-board::Board rigBoard() {
-  board::Board board = board::loadBoard(std::string(IUS_BOARDS_DIR) + "/sim");
+board::Board rigBoard(const std::string& board_dir) {
+  // Empty: the sim board of the source tree this was built from (tests, demo from a checkout).
+  board::Board board =
+      board::loadBoard(board_dir.empty() ? std::string(IUS_SOURCE_BOARDS_DIR) + "/sim" : board_dir);
   // A coarser face grid than the board's (same stiffness per area): fast enough for ASan runs.
   board.plant->tissue.samples_length = 10;
   board.plant->tissue.samples_width = 3;
@@ -88,7 +90,7 @@ geometry::TriangleMesh phantomMesh(Phantom phantom, Eigen::Vector3d& start) {
 }  // namespace
 
 ClosedLoopRig::ClosedLoopRig(const RigOptions& options)
-    : board_(rigBoard()),
+    : board_(rigBoard(options.board_dir)),
       robot_(model::buildModel(board_)),
       controller_model_(controller::makeControllerModel(board_, robot_)),
       safety_model_(safety::makeSafetyModel(board_, robot_)),

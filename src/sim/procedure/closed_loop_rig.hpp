@@ -3,6 +3,7 @@
 // Winkler tissue on a phantom mesh, and in the controller callback the surface query, the
 // setpoint generator, the impedance controller and the safety monitor, exactly in RT order.
 #include <memory>
+#include <string>
 
 #include "board/board.hpp"
 #include "control/controller/controller.hpp"
@@ -25,6 +26,7 @@ struct RigOptions {
   std::uint64_t seed = 1;
   bool joint_friction = true;
   bool sensor_noise = true;
+  std::string board_dir;  // empty: the source tree's boards/sim
 };
 
 class ClosedLoopRig {
