@@ -7,3 +7,13 @@ ius_add_test(test_bus_lockstep
   SOURCES bus_rig.cpp test_bus_lockstep.cpp
   LIBS ius_bus_sim ius_control_app ius_plant ius_board
   LABELS integration)
+
+if(TARGET ius-sim AND TARGET ius-control)
+  ius_add_test(test_multiprocess
+    SOURCES test_multiprocess.cpp
+    LIBS ius_can ius_ipc
+    LABELS integration multiprocess)
+  target_compile_definitions(test_multiprocess PRIVATE IUS_SIM_BIN="$<TARGET_FILE:ius-sim>"
+                                                       IUS_CONTROL_BIN="$<TARGET_FILE:ius-control>")
+  add_dependencies(test_multiprocess ius-sim ius-control)
+endif()

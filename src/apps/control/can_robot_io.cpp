@@ -112,7 +112,7 @@ canopen::StartupStatus CanRobotIo::startup() {
   return canopen::StartupStatus::kReady;
 }
 
-bool CanRobotIo::ftValid() const {
+bool CanRobotIo::ftValid() const noexcept {
   return ft_ && ft_->reading().valid && !ft_->reading().stale && !ft_->reading().saturated;
 }
 

@@ -43,12 +43,13 @@ class CanRobotIo final : public RobotIo {
   bool read(ipc::RobotStateSample& state) noexcept override;
   void sendTorque(const std::array<double, 7>& tau) noexcept override;
   // Torque off: the drives leave Operation Enabled (after a category-1 stop's braking phase).
-  void disableTorque() noexcept { torque_off_ = true; }
+  void disableTorque() noexcept override { torque_off_ = true; }
 
   // Times (s, on the I/O clock) the joints / the F/T were last received.
-  double jointsStampS() const { return joints_stamp_s_; }
-  double ftStampS() const { return ft_stamp_s_; }
-  bool ftValid() const;
+  double nowS() const noexcept override { return static_cast<double>(clock_->nowNs()) * 1e-9; }
+  double jointsStampS() const noexcept override { return joints_stamp_s_; }
+  double ftStampS() const noexcept override { return ft_stamp_s_; }
+  bool ftValid() const noexcept override;
   std::uint64_t masterEvents() const { return events_.load(std::memory_order_relaxed); }
   const canopen::MasterEventInfo& lastEvent() const { return last_event_; }
   const canopen::BusSchedule& schedule() const { return schedule_; }

@@ -1,20 +1,24 @@
 #include "apps/control/control_loop.hpp"
 
+#include "apps/control/control_core.hpp"
+
 namespace ius::apps {
 
 ControlLoop::ControlLoop(const board::Board& board, runtime::CycleTrigger& trigger,
                          runtime::SpscRing<runtime::Command>& commands,
                          runtime::CycleStatistics& stats, runtime::RingLogger& logger,
-                         ipc::RobotStateWriter* state_writer, RobotIo* io)
+                         ipc::RobotStateWriter* state_writer, RobotIo* io, ControlCore* core)
     : trigger_(trigger),
       commands_(commands),
       stats_(stats),
       logger_(logger),
       state_writer_(state_writer),
-      io_(io) {
+      io_(io),
+      core_(core) {
   // Without I/O the state stays at the board's posture: the loop still runs, publishes and logs.
   for (int i = 0; i < 7; ++i) state_.q[i] = board.gains.nullspace.posture[i];
   status_.io_attached.store(io_ != nullptr);
+  if (core_ != nullptr) mode_ = core_->mode();
   status_.mode.store(static_cast<std::uint32_t>(mode_));
 }
 
@@ -22,6 +26,7 @@ void ControlLoop::applyCommand(const runtime::Command& command) noexcept {
   // WIRING: hand the command to the controller's setpoint generator (hold -> joint impedance at
   // q, gravity -> gravity compensation, move_joints -> jerk-limited joint profile, approach /
   // contact / raster -> surface impedance setpoints, stop -> category-1 stop, reset -> clear).
+  if (core_ != nullptr && !core_->apply(command)) return;  // not applicable now: mode kept
   mode_ = command.type;
   status_.mode.store(static_cast<std::uint32_t>(mode_), std::memory_order_relaxed);
   status_.last_command.store(command.sequence, std::memory_order_relaxed);
@@ -48,10 +53,33 @@ void ControlLoop::run() noexcept {
     state_.monotonic_ns = tick.woke_ns;
     // WIRING: io_->read(state_) from the CANopen master's TPDOs and the F/T driver; a false
     // return (stale/faulted input) goes to the safety monitor.
-    if (io_ != nullptr) io_->read(state_);
+    const bool io_ok = io_ != nullptr && io_->read(state_);
 
     // WIRING: controller::controllerStep(model, data, input, output) with the mode set by the
     // commands; tau_ = output.tau. Without the controller attached the torque stays zero.
+    if (core_ != nullptr && io_ != nullptr) {
+      CoreInput in;
+      in.cycle = static_cast<std::int64_t>(tick.cycle);
+      in.time_s = io_->nowS();
+      in.state = &state_;
+      in.joints_ok = io_ok;
+      in.ft_valid = io_->ftValid();
+      in.joints_stamp_s = io_->jointsStampS();
+      in.ft_stamp_s = io_->ftStampS();
+      const std::uint64_t overruns = stats_.overruns();
+      in.overrun = overruns != overruns_seen_;
+      overruns_seen_ = overruns;
+      CoreOutput out;
+      core_->step(in, out);
+      tau_ = out.tau;
+      if (!out.torque_enabled) io_->disableTorque();
+      state_.flags =
+          (out.in_contact ? ipc::RobotStateSample::kInContact : 0u) |
+          (out.safety != safety::SafetyState::kNormal ? ipc::RobotStateSample::kSafetyStop : 0u);
+      status_.in_contact.store(out.in_contact, std::memory_order_relaxed);
+      status_.safety_state.store(static_cast<std::uint32_t>(out.safety), std::memory_order_relaxed);
+      status_.normal_force_n.store(out.normal_force_n, std::memory_order_relaxed);
+    }
     state_.tau_command = tau_;
     state_.mode = static_cast<std::uint32_t>(mode_);
 

@@ -31,7 +31,17 @@ class RobotIo {
   virtual bool read(ipc::RobotStateSample& state) noexcept = 0;
   // RT: queue the joint torques for this cycle (sent with the next SYNC).
   virtual void sendTorque(const std::array<double, 7>& tau) noexcept = 0;
+  // RT: the I/O's clock (s) and when the joints / the F/T were last received on it.
+  virtual double nowS() const noexcept { return 0.0; }
+  virtual double jointsStampS() const noexcept { return 0.0; }
+  virtual double ftStampS() const noexcept { return 0.0; }
+  virtual bool ftValid() const noexcept { return false; }
+  // RT: torque off (the end of a category-1 stop, a category-0 stop).
+  virtual void disableTorque() noexcept {}
 };
+
+class ControlCore;
+struct CoreOutput;
 
 enum class LogKind : std::uint32_t { kCycle = 1, kCommand = 2 };
 
@@ -41,13 +51,16 @@ struct ControlLoopStatus {  // written by the RT loop, read by the command serve
   std::atomic<std::uint64_t> last_command{0};
   std::atomic<bool> in_contact{false};
   std::atomic<bool> io_attached{false};
+  std::atomic<std::uint32_t> safety_state{0};  // safety::SafetyState
+  std::atomic<double> normal_force_n{0.0};
 };
 
 class ControlLoop {
  public:
   ControlLoop(const board::Board& board, runtime::CycleTrigger& trigger,
               runtime::SpscRing<runtime::Command>& commands, runtime::CycleStatistics& stats,
-              runtime::RingLogger& logger, ipc::RobotStateWriter* state_writer, RobotIo* io);
+              runtime::RingLogger& logger, ipc::RobotStateWriter* state_writer, RobotIo* io,
+              ControlCore* core = nullptr);
   // RT thread body: runs until the trigger stops.
   void run() noexcept;
   const ControlLoopStatus& status() const { return status_; }
@@ -61,6 +74,8 @@ class ControlLoop {
   runtime::RingLogger& logger_;
   ipc::RobotStateWriter* state_writer_;
   RobotIo* io_;
+  ControlCore* core_;
+  std::uint64_t overruns_seen_ = 0;
   ipc::RobotStateSample state_;
   std::array<double, 7> tau_{};
   runtime::CommandType mode_ = runtime::CommandType::kGravity;

@@ -1,6 +1,7 @@
 // ius-control: the RT control process.
 //   ius-control [--board DIR] [--duration S] [--socket PATH] [--log PATH] [--stats PATH]
 //               [--state-shm NAME] [--mesh-shm NAME] [--no-rt]
+//               [--sim-clock NAME] [--bus-prefix P] [--io can|none]
 //   ius-control --check-rt [--board DIR]
 // Loads the board, locks memory, starts the non-RT threads (command socket, mesh ingest,
 // logger drain) and the RT thread on the board's CPU and priority, runs until SIGINT/SIGTERM or
@@ -15,13 +16,19 @@
 #include <string>
 #include <thread>
 
+#include "apps/control/can_robot_io.hpp"
+#include "apps/control/control_core.hpp"
 #include "apps/control/control_loop.hpp"
 #include "apps/control/mesh_ingest.hpp"
+#include "apps/control/shared_clock_trigger.hpp"
 #include "board/board.hpp"
 #include "control/runtime/command_parser.hpp"
 #include "control/runtime/command_server.hpp"
 #include "control/runtime/rt_check.hpp"
 #include "control/runtime/rt_thread.hpp"
+#include "control/surface/surface_model.hpp"
+#include "control/surface/surface_slot.hpp"
+#include "drivers/can/shared_clock.hpp"
 
 namespace {
 
@@ -40,12 +47,16 @@ struct Options {
   std::string stats = "ius-control-stats.txt";
   std::string state_shm;  // default "/ius-<board>-state"
   std::string mesh_shm;   // default "/ius-<board>-mesh"
+  std::string sim_clock;  // ius-sim's shared clock: lockstep on simulated time
+  std::string bus_prefix;
+  std::string io;  // "can" or "none"; default: can with --sim-clock or on hardware
 };
 
 [[noreturn]] void usage(const char* program) {
   std::fprintf(stderr,
                "usage: %s [--board DIR] [--duration S] [--socket PATH] [--log PATH] "
-               "[--stats PATH] [--state-shm NAME] [--mesh-shm NAME] [--no-rt] | --check-rt\n",
+               "[--stats PATH] [--state-shm NAME] [--mesh-shm NAME] [--no-rt] "
+               "[--sim-clock NAME] [--bus-prefix P] [--io can|none] | --check-rt\n",
                program);
   std::exit(2);
 }
@@ -76,6 +87,12 @@ Options parseOptions(int argc, char** argv) {
       options.state_shm = value();
     else if (arg == "--mesh-shm")
       options.mesh_shm = value();
+    else if (arg == "--sim-clock")
+      options.sim_clock = value();
+    else if (arg == "--bus-prefix")
+      options.bus_prefix = value();
+    else if (arg == "--io")
+      options.io = value();
     else
       usage(argv[0]);
   }
@@ -108,12 +125,55 @@ int run(const Options& options, const ius::board::Board& board) {
   logger.start(options.log);
   ipc::RobotStateWriter state_writer(state_shm);
 
-  // WIRING: bring up the buses and drives here (CAN engineer's master: NMT, SDO PDO mapping,
-  // CiA 402 to Operation Enabled, bus load check) and pass the RobotIo to the loop; with
-  // --clock sim use runtime::ExternalClockTrigger driven by ius-sim's clock.
-  RobotIo* io = nullptr;
-  runtime::WallClockTrigger trigger(period_ns);
-  ControlLoop loop(board, trigger, commands, *stats, logger, &state_writer, io);
+  // The cycle source: ius-sim's shared clock in lockstep, else the wall clock.
+  std::unique_ptr<can::SharedClock> sim_clock, sim_done;
+  std::unique_ptr<runtime::CycleTrigger> trigger_owner;
+  if (!options.sim_clock.empty()) {
+    sim_clock = std::make_unique<can::SharedClock>(options.sim_clock);
+    sim_done = std::make_unique<can::SharedClock>(options.sim_clock + "_done", -1);
+    trigger_owner = std::make_unique<SharedClockTrigger>(*sim_clock, *sim_done, period_ns);
+  } else {
+    trigger_owner = std::make_unique<runtime::WallClockTrigger>(period_ns);
+  }
+  runtime::CycleTrigger& trigger = *trigger_owner;
+
+  // The buses and drives: schedule check, masters, F/T, start-up to NMT operational.
+  const bool use_can =
+      options.io.empty() ? (!options.sim_clock.empty() || !board.simulated) : options.io == "can";
+  if (!options.io.empty() && options.io != "can" && options.io != "none") {
+    throw std::runtime_error("--io '" + options.io + "' is not can or none");
+  }
+  std::unique_ptr<CanRobotIo> can_io;
+  if (use_can) {
+    CanRobotIoOptions io_options;
+    io_options.clock = sim_clock.get();
+    io_options.bus_prefix = options.bus_prefix;
+    can_io = std::make_unique<CanRobotIo>(board, io_options);
+    for (const auto& bus : can_io->schedule().buses) {
+      std::fprintf(stderr, "ius-control: %s\n", bus.describe().c_str());
+    }
+    runtime::CycleTick tick;
+    canopen::StartupStatus status = canopen::StartupStatus::kInProgress;
+    const std::int64_t limit_cycles = static_cast<std::int64_t>(5.0 * board.control.rate_hz);
+    for (std::int64_t c = 0; c < limit_cycles && status == canopen::StartupStatus::kInProgress &&
+                             !g_stop.load() && trigger.waitForCycle(tick);
+         ++c) {
+      status = can_io->startup();
+      trigger.cycleDone(tick);
+    }
+    if (status != canopen::StartupStatus::kReady) {
+      throw std::runtime_error("CAN start-up " +
+                               std::string(status == canopen::StartupStatus::kFailed
+                                               ? "failed: " + can_io->startupError()
+                                               : "did not finish within 5 s"));
+    }
+    std::fprintf(stderr, "ius-control: CAN start-up done (%d masters)\n", can_io->masterCount());
+  }
+  RobotIo* io = can_io.get();
+  surface::SurfaceSlot surface_slot;
+  ControlCore core(board, &surface_slot);
+  ControlLoop loop(board, trigger, commands, *stats, logger, &state_writer, io,
+                   io ? &core : nullptr);
 
   runtime::CommandServer server(
       options.socket, runtime::commandLimitsFromBoard(board), commands, [&loop] {
@@ -122,13 +182,36 @@ int run(const Options& options, const ius::board::Board& board) {
                runtime::toString(static_cast<runtime::CommandType>(s.mode.load())) +
                " cycle=" + std::to_string(s.cycle.load()) +
                " last_command=" + std::to_string(s.last_command.load()) +
-               " io=" + (s.io_attached.load() ? "attached" : "none");
+               " io=" + (s.io_attached.load() ? "attached" : "none") + " safety=" +
+               safety::toString(static_cast<safety::SafetyState>(s.safety_state.load())) +
+               " force=" + std::to_string(s.normal_force_n.load());
       });
   server.start();
 
   MeshIngestHooks hooks;
   hooks.in_contact = [&loop] { return loop.status().in_contact.load(); };
-  // WIRING: hooks.distance_to and hooks.swap_in from the surface library (SurfaceSlot).
+  hooks.distance_to = [](const geometry::TriangleMesh&) -> std::optional<double> {
+    return std::nullopt;  // the probe point is not exported yet: the policy decides on contact
+  };
+  hooks.swap_in = [&surface_slot](std::shared_ptr<const geometry::TriangleMesh> mesh) {
+    surface::SurfaceBuildParams build;
+    build.chart.focus_radius = 0.04;
+    // The chart origin: the mesh's highest vertex (the top of the phantom).
+    Eigen::Vector3d top = mesh->vertices.empty() ? Eigen::Vector3d::Zero() : mesh->vertices[0];
+    for (const auto& v : mesh->vertices) {
+      if (v.z() > top.z()) top = v;
+    }
+    build.chart.origin = top;
+    const surface::SurfaceBuildResult built = surface::buildSurfaceModel(*mesh, build);
+    if (!built.ok()) {
+      std::fprintf(stderr, "ius-control: mesh rejected by the surface build: %s\n",
+                   built.error.c_str());
+      return;
+    }
+    surface_slot.publish(built.model);
+    std::fprintf(stderr, "ius-control: surface swapped in (%zu triangles)\n",
+                 mesh->triangles.size());
+  };
   MeshIngest ingest(mesh_shm, hooks, 0.001);
   ingest.start();
 
@@ -166,6 +249,19 @@ int run(const Options& options, const ius::board::Board& board) {
   std::printf("commands_accepted %llu count\ncommands_rejected %llu count\n",
               static_cast<unsigned long long>(server.accepted()),
               static_cast<unsigned long long>(server.rejected()));
+  const auto& safety_data = core.safetyData();
+  std::printf("safety_events %zu count\nsafety_state %s\n", safety_data.log.size(),
+              safety::toString(safety_data.state));
+  for (std::size_t i = 0; i < safety_data.log.size(); ++i) {
+    std::printf("safety_event %s value %g limit %g cycle %lld\n",
+                safety::toString(safety_data.log[i].watch), safety_data.log[i].value,
+                safety_data.log[i].limit, static_cast<long long>(safety_data.log[i].cycle));
+  }
+  std::printf("contact_force_n %.4f N\n", loop.status().normal_force_n.load());
+  if (can_io) {
+    std::printf("master_events %llu count\n",
+                static_cast<unsigned long long>(can_io->masterEvents()));
+  }
   std::printf("meshes_swapped %llu count\nmeshes_rejected %llu count\n",
               static_cast<unsigned long long>(ingest.swapped()),
               static_cast<unsigned long long>(ingest.rejected()));
