@@ -32,7 +32,9 @@ runtime::Command contactCommand(double d) {
 
 }  // namespace
 
-// Hidden while it fails: at touch-down the probe speed rings above 0.05 m/s (category-1 stop).
+// Hidden while it fails: about 0.6 s after touch-down (d ~ -2 mm, 0.2 N) a lateral oscillation
+// (joints 1, 3, 4, 6, +-2-4 Nm) grows until the probe speed passes 0.05 m/s: category-1 stop.
+// Not the tissue friction (it also happens with mu = 0).
 TEST_CASE("bus lockstep: hold, then contact on the dome for 10 simulated seconds", "[.contact]") {
   BusRig rig(simBoard(), BusRigOptions{});
   REQUIRE(rig.startup());
@@ -48,15 +50,6 @@ TEST_CASE("bus lockstep: hold, then contact on the dome for 10 simulated seconds
   // Contact: 4 mm into the tissue along the normal at the probe's own (s1, s2).
   REQUIRE(rig.core().apply(contactCommand(-0.004)));
   double force = 0.0;
-  for (int i = 0; i < 40 && std::getenv("IUS_DEBUG"); ++i) {
-    rig.cycle();
-    const auto& c = rig.core().controllerData();
-    std::printf("%d rho %.4f %.4f %.4f %.4f %.4f %.4f  v %.4f status %d\n", i, c.coordinates.rho[0],
-                c.coordinates.rho[1], c.coordinates.rho[2], c.coordinates.rho[3],
-                c.coordinates.rho[4], c.coordinates.rho[5],
-                (c.tcp_jacobian.topRows<3>() * rig.sim().plant().state().qdot_true).norm(),
-                static_cast<int>(rig.output().safety));
-  }
   while (rig.timeS() - t0 < 10.0) {
     rig.cycle();
     force = rig.normalForce();
