@@ -112,6 +112,7 @@ TEST_CASE("Hand-eye on the sim: known mount error recovered within 1 mm and 0.2 
   const board::Board b = board::loadBoard(std::string(IUS_BOARDS_DIR) + "/sim");
   HandEyeSimOptions o;
   o.poses = 14;
+  o.marker_supersampling = 2;  // keeps the sanitizer run short
   o.mount_error = perturbation(Eigen::Vector3d(0.6, -0.8, 1.0) * (M_PI / 180.0),
                                Eigen::Vector3d(0.003, -0.002, 0.004));
   const HandEyeCapture capture = captureHandEyeSim(b, o);

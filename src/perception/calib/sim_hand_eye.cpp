@@ -49,6 +49,7 @@ HandEyeCapture captureHandEyeSim(const board::Board& board, const HandEyeSimOpti
   const CameraIntrinsics k = intrinsicsFromBoard(*board.camera);
   RenderOptions render_options;
   render_options.threads = o.render_threads;
+  render_options.marker_supersampling = o.marker_supersampling;
   const RgbdRenderer renderer(scene, k, noiseFromBoard(*board.camera), render_options);
 
   const model::Model robot = model::buildModel(board);

@@ -26,6 +26,7 @@ struct HandEyeSimOptions {
   double joint_noise_rad = 1e-5;  // 1-sigma on the joint reading used for the flange pose
   std::uint64_t seed = 1;
   int render_threads = 2;
+  int marker_supersampling = 4;  // n x n samples per marker pixel (tests use fewer, for speed)
 };
 
 struct HandEyeCapture {
