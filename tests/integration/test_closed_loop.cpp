@@ -62,7 +62,7 @@ bool safetyIntervened(const std::vector<TraceRow>& trace) {
 
 // (a) and (b): ramp d_d from 5 mm above the surface to 4 mm into it, then hold for 1 s.
 void approachAndHold(Phantom phantom) {
-  ClosedLoopRig rig(RigOptions{phantom, 0.005, 1});
+  ClosedLoopRig rig(RigOptions{phantom, 0.005, 1, true, true, {}});
   const double d_hold = -0.004;
   REQUIRE(rig.setpoints().pushDepth(d_hold) == ius::controller::PushResult::kOk);
   runUntilIdle(rig, 1.0, 4.0);
@@ -116,7 +116,7 @@ struct ScanFigures {
 
 // (c): contact at d_d = -1 mm, then a raster of two 20 mm lines 4 mm apart at 10 mm/s.
 ScanFigures rasterScan(Phantom phantom) {
-  ClosedLoopRig rig(RigOptions{phantom, 0.003, 1});
+  ClosedLoopRig rig(RigOptions{phantom, 0.003, 1, true, true, {}});
   REQUIRE(rig.setpoints().pushDepth(-0.001) == ius::controller::PushResult::kOk);
   runUntilIdle(rig, 0.5, 3.0);
   rig.loop().clearTrace();
@@ -169,7 +169,7 @@ void checkScan(const ScanFigures& f) {
 
 // (d): contact at d_d = -4 mm, then d_d towards -40 mm until the monitor retreats.
 void pushPastForceLimit(Phantom phantom) {
-  ClosedLoopRig rig(RigOptions{phantom, 0.003, 1});
+  ClosedLoopRig rig(RigOptions{phantom, 0.003, 1, true, true, {}});
   const double limit = rig.board().limits.force.contact_limit_n;
   REQUIRE(rig.setpoints().pushDepth(-0.004) == ius::controller::PushResult::kOk);
   runUntilIdle(rig, 0.3, 3.0);
