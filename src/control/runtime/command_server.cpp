@@ -134,7 +134,9 @@ void CommandServer::serve() {
         }
       }
     }
-    for (std::size_t i = 0; i < clients.size(); ++i) {
+    // Only the clients that were polled: one accepted just now has no entry in fds yet.
+    const std::size_t polled_clients = fds.size() - 2;
+    for (std::size_t i = 0; i < polled_clients; ++i) {
       if (!(fds[i + 2].revents & (POLLIN | POLLHUP | POLLERR))) continue;
       Client& client = clients[i];
       char buffer[1024];
