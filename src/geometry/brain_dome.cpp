@@ -81,6 +81,25 @@ double BrainDome::foldOffset(double x, double y) const {
   return -params_.sulcus_depth * fold * fold * taper;
 }
 
+Eigen::Vector3d BrainDome::levelCrown(double radius) const {
+  double best = -1.0;
+  Eigen::Vector3d crown(0.0, 0.0, height(0.0, 0.0));
+  const double h = 1e-4;
+  for (double x = -radius; x <= radius; x += 0.0005) {
+    for (double y = -radius; y <= radius; y += 0.0005) {
+      const double gx = (height(x + h, y) - height(x - h, y)) / (2 * h);
+      const double gy = (height(x, y + h) - height(x, y - h)) / (2 * h);
+      const double nz = 1.0 / std::sqrt(1.0 + gx * gx + gy * gy);
+      const double z = height(x, y);
+      if (nz > 0.999 && z > best) {
+        best = z;
+        crown = Eigen::Vector3d(x, y, z);
+      }
+    }
+  }
+  return crown;
+}
+
 double BrainDome::height(double x, double y) const {
   return baseHeight(x, y) + foldOffset(x, y);
 }

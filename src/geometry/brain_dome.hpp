@@ -47,6 +47,10 @@ class BrainDome {
   double foldOffset(double x, double y) const;
   // The surface: baseHeight + foldOffset; NaN outside the footprint.
   double height(double x, double y) const;
+  // The highest level point (normal within 2.6 deg of vertical) within `radius` of the centre:
+  // a gyrus crown, where a probe coming from above lands on the point below it and not on a
+  // sulcus wall. The centre's point when none is level.
+  Eigen::Vector3d levelCrown(double radius = 0.012) const;
   // The triangle mesh sampling height() on the ring layout (triangles counter-clockwise from
   // above, so normals point out of the tissue).
   TriangleMesh mesh() const;

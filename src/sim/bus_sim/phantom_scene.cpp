@@ -21,22 +21,7 @@ PhantomScene makeDomeScene(const Eigen::Isometry3d& base_T_phantom, int rings) {
   PhantomScene scene;
   scene.mesh = dome.mesh();
   for (auto& v : scene.mesh.vertices) v = base_T_phantom * v;
-  // The highest point within 12 mm of the centre whose normal is within 2.6 deg of vertical.
-  double best = -1.0;
-  Eigen::Vector3d crown(0.0, 0.0, dome.height(0.0, 0.0));
-  const double h = 1e-4;
-  for (double x = -0.012; x <= 0.012; x += 0.0005) {
-    for (double y = -0.012; y <= 0.012; y += 0.0005) {
-      const double gx = (dome.height(x + h, y) - dome.height(x - h, y)) / (2 * h);
-      const double gy = (dome.height(x, y + h) - dome.height(x, y - h)) / (2 * h);
-      const double nz = 1.0 / std::sqrt(1.0 + gx * gx + gy * gy);
-      const double z = dome.height(x, y);
-      if (nz > 0.999 && z > best) {
-        best = z;
-        crown = Eigen::Vector3d(x, y, z);
-      }
-    }
-  }
+  const Eigen::Vector3d crown = dome.levelCrown();
   scene.crown = base_T_phantom * crown;
   return scene;
 }

@@ -64,23 +64,7 @@ geometry::TriangleMesh phantomMesh(Phantom phantom, Eigen::Vector3d& start) {
       geometry::BrainDomeParams params;
       params.rings = 40;
       const geometry::BrainDome dome(params);
-      double best = -1.0;
-      start = Eigen::Vector3d(0.0, 0.0, dome.height(0.0, 0.0));
-      const double h = 1e-4;
-      for (double x = -0.012; x <= 0.012; x += 0.0005) {
-        for (double y = -0.012; y <= 0.012; y += 0.0005) {
-          const double gx = (dome.height(x + h, y) - dome.height(x - h, y)) / (2 * h);
-          const double gy = (dome.height(x, y + h) - dome.height(x, y - h)) / (2 * h);
-          const double nz = 1.0 / std::sqrt(1.0 + gx * gx + gy * gy);
-          // Level points are gyrus crowns or sulcus floors: take the highest, a crown, so that
-          // the closest point from above is the point below and not a sulcus wall.
-          const double z = dome.height(x, y);
-          if (nz > 0.999 && z > best) {
-            best = z;
-            start = Eigen::Vector3d(x, y, z);
-          }
-        }
-      }
+      start = dome.levelCrown();
       return dome.mesh();
     }
   }
