@@ -36,6 +36,11 @@ gains:
     damping: 2
     posture: [0, -0.785, 0, -2.356, 0, 1.571, 0.785]
   gravity_comp_damping: [3, 3, 3, 3, 1, 1, 0.5]
+  friction_compensation:        # feed-forward of the identified model (Gaz et al. 2019)
+    fraction: 0.8               # less than 1: the identification is never exact
+    phi1: [0.54615, 0.87224, 0.64068, 1.2794, 0.83904, 0.30301, 0.56489]
+    phi2: [5.1181, 9.0657, 10.136, 5.5903, 8.3469, 17.133, 10.336]
+    phi3: [0.039533, 0.025882, -0.04607, 0.036194, 0.026226, -0.021047, 0.0035526]
 
 limits:
   joints:

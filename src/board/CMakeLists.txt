@@ -1,5 +1,5 @@
 ius_add_library(ius_board
   SOURCES board_loader.cpp board_robot.cpp board_control.cpp board_limits.cpp board_buses.cpp
-          board_sensors.cpp board_plant.cpp yaml_field.cpp
+          board_scan.cpp board_sensors.cpp board_plant.cpp yaml_field.cpp
   PUBLIC_LIBS Eigen3::Eigen
   PRIVATE_LIBS yaml-cpp)

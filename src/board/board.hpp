@@ -53,10 +53,14 @@ struct Control {
   int rt_priority = 80;
 };
 
+// How the orientation stiffness reaches the joints (see controller.hpp).
+enum class OrientationJacobian { kDecoupled, kExact };
+
 struct SurfaceGains {
   // rho = (s1, s2, d, eps_x, eps_y, eps_z): N/m for the first three, Nm/rad for the rest.
   Vector6 stiffness = Vector6::Zero();
   double damping_ratio = 0.7;
+  OrientationJacobian orientation_jacobian = OrientationJacobian::kDecoupled;
 };
 
 struct JointGains {
@@ -70,11 +74,25 @@ struct NullspaceGains {
   JointArray posture = JointArray::Zero();
 };
 
+struct GazFriction {  // tau_f = phi1/(1+exp(-phi2(qdot+phi3))) - phi1/(1+exp(-phi2 phi3))
+  JointArray phi1 = JointArray::Zero();  // Nm
+  JointArray phi2 = JointArray::Zero();  // s/rad
+  JointArray phi3 = JointArray::Zero();  // rad/s
+};
+
+// Feed-forward of the identified joint friction (tau += fraction * tau_f(qdot measured)): a
+// torque-controlled arm without it lags by friction / stiffness (~1 Nm / 30 Nm/rad on a wrist).
+struct FrictionCompensation {
+  double fraction = 0.0;  // 0 (off) .. 1 (the full identified model)
+  GazFriction model;
+};
+
 struct Gains {
   SurfaceGains surface;
   JointGains joint;
   NullspaceGains nullspace;
   JointArray gravity_comp_damping = JointArray::Zero();  // Nm s/rad
+  FrictionCompensation friction_compensation;
 };
 
 struct JointLimits {
@@ -115,9 +133,9 @@ struct Limits {
   double penetration_max_m = 0.01;
   double orientation_max_rad = 0.35;
   InputAges input_age_s;
-  int overrun_cycles_max = 3;           // consecutive overruns before a stop
-  double retreat_distance_m = 0.01;     // reflex retreat along the normal
-  double stop1_duration_s = 0.3;        // category-1 stop: damping, then torque off
+  int overrun_cycles_max = 3;        // consecutive overruns before a stop
+  double retreat_distance_m = 0.01;  // reflex retreat along the normal
+  double stop1_duration_s = 0.3;     // category-1 stop: damping, then torque off
 };
 
 enum class BusDriver { kVirtual, kSocketCan };
@@ -173,11 +191,6 @@ struct Markers {
 
 // The simulated plant (src/sim/plant): what MuJoCo adds to the bare URDF. Parsed from the
 // optional `plant:` section (board_plant.cpp).
-struct GazFriction {  // tau_f = phi1/(1+exp(-phi2(qdot+phi3))) - phi1/(1+exp(-phi2 phi3))
-  JointArray phi1 = JointArray::Zero();  // Nm
-  JointArray phi2 = JointArray::Zero();  // s/rad
-  JointArray phi3 = JointArray::Zero();  // rad/s
-};
 
 struct SensorNoise {  // standard deviations of white Gaussian noise on each reading
   double joint_position_rad = 0.0;
@@ -208,6 +221,24 @@ struct PlantConfig {
   TissueContact tissue;
 };
 
+// How a mesh becomes the scanning surface, and how fast rho_d may move. Optional section.
+struct MotionLimit {
+  double velocity = 0.0, acceleration = 0.0, jerk = 0.0;
+};
+
+struct Scan {
+  // Gaussian sigma (m) of the orientation normals: about half the probe face's width.
+  double orientation_smoothing_m = 0.006;
+  // The chart: full ARAP weight within this radius (m) of the origin (the procedure's scan
+  // centre); s1 is this direction projected on the tangent plane there.
+  double chart_focus_radius_m = 0.04;
+  Vector3 chart_s1_direction = Vector3::UnitX();
+  // Setpoint generator limits per channel: (s1, s2) in m/s..., d in m/s..., psi in rad/s...
+  MotionLimit tangent{0.01, 0.05, 0.5};
+  MotionLimit normal{0.005, 0.02, 0.2};
+  MotionLimit rotation{0.5, 1.0, 10.0};
+};
+
 struct Board {
   std::string name;
   std::filesystem::path directory;
@@ -216,6 +247,7 @@ struct Board {
   Control control;
   Gains gains;
   Limits limits;
+  Scan scan;
   std::vector<Bus> buses;
   std::vector<Drive> drives;
   std::optional<ForceTorqueSensor> ft;

@@ -2,6 +2,17 @@
 
 namespace ius::board {
 
+// The Gaz et al. sigmoid model's vectors; the caller checks the section's keys.
+void parseFriction(const YamlField& field, GazFriction& friction) {
+  const YamlField phi1 = field.at("phi1");
+  friction.phi1 = phi1.vector<kArmDof>();
+  if ((friction.phi1.array() < 0.0).any()) phi1.fail("7 friction amplitudes >= 0 (Nm)");
+  const YamlField phi2 = field.at("phi2");
+  friction.phi2 = phi2.vector<kArmDof>();
+  if ((friction.phi2.array() <= 0.0).any()) phi2.fail("7 sigmoid slopes > 0 (s/rad)");
+  friction.phi3 = field.at("phi3").vector<kArmDof>();
+}
+
 void parseControl(const YamlField& field, Control& control) {
   field.allowKeys({"rate_hz", "rt_cpu", "rt_priority"});
   control.rate_hz = field.at("rate_hz").numberIn(100.0, 8000.0);
@@ -10,16 +21,22 @@ void parseControl(const YamlField& field, Control& control) {
 }
 
 void parseGains(const YamlField& field, Gains& gains) {
-  field.allowKeys({"surface", "joint", "nullspace", "gravity_comp_damping"});
+  field.allowKeys(
+      {"surface", "joint", "nullspace", "gravity_comp_damping", "friction_compensation"});
 
   const YamlField surface = field.at("surface");
-  surface.allowKeys({"stiffness", "damping_ratio"});
+  surface.allowKeys({"stiffness", "damping_ratio", "orientation_jacobian"});
   const YamlField surface_stiffness = surface.at("stiffness");
   gains.surface.stiffness = surface_stiffness.vector<6>();
   if ((gains.surface.stiffness.array() < 0.0).any()) {
     surface_stiffness.fail("6 stiffnesses >= 0 (s1, s2, d in N/m; eps in Nm/rad)");
   }
   gains.surface.damping_ratio = surface.at("damping_ratio").numberIn(0.1, 2.0);
+  if (const auto coupling = surface.find("orientation_jacobian")) {
+    gains.surface.orientation_jacobian = coupling->oneOf({"decoupled", "exact"}) == "exact"
+                                             ? OrientationJacobian::kExact
+                                             : OrientationJacobian::kDecoupled;
+  }
 
   const YamlField joint = field.at("joint");
   joint.allowKeys({"stiffness", "damping_ratio"});
@@ -37,6 +54,12 @@ void parseGains(const YamlField& field, Gains& gains) {
   const YamlField damping = field.at("gravity_comp_damping");
   gains.gravity_comp_damping = damping.vector<kArmDof>();
   if ((gains.gravity_comp_damping.array() < 0.0).any()) damping.fail("7 dampings >= 0");
+
+  if (const auto compensation = field.find("friction_compensation")) {
+    compensation->allowKeys({"fraction", "phi1", "phi2", "phi3"});
+    gains.friction_compensation.fraction = compensation->at("fraction").numberIn(0.0, 1.0);
+    parseFriction(*compensation, gains.friction_compensation.model);
+  }
 }
 
 }  // namespace ius::board

@@ -48,16 +48,16 @@ void crossCheck(const Board& board, const YamlField& root) {
   }
   if (board.ft) {
     const YamlField ft_field = root.at("sensors").at("ft");
-    if (board.bus(board.ft->bus) == nullptr) ft_field.at("bus").fail("the name of a bus in 'buses'");
+    if (board.bus(board.ft->bus) == nullptr)
+      ft_field.at("bus").fail("the name of a bus in 'buses'");
   }
 }
 
 }  // namespace
 
 Board loadBoard(const std::filesystem::path& dir_or_file) {
-  const std::filesystem::path file = std::filesystem::is_directory(dir_or_file)
-                                         ? dir_or_file / "board.yaml"
-                                         : dir_or_file;
+  const std::filesystem::path file =
+      std::filesystem::is_directory(dir_or_file) ? dir_or_file / "board.yaml" : dir_or_file;
   YAML::Node document;
   try {
     document = YAML::LoadFile(file.string());
@@ -67,7 +67,7 @@ Board loadBoard(const std::filesystem::path& dir_or_file) {
     throw BoardError(file.string() + ": not valid YAML: " + error.what());
   }
   const YamlField root(document, file.string(), "");
-  root.allowKeys({"name", "description", "simulated", "robot", "control", "gains", "limits",
+  root.allowKeys({"name", "description", "simulated", "robot", "control", "gains", "limits", "scan",
                   "buses", "drives", "sensors", "plant"});
 
   Board board;
@@ -78,6 +78,7 @@ Board loadBoard(const std::filesystem::path& dir_or_file) {
   parseControl(root.at("control"), board.control);
   parseGains(root.at("gains"), board.gains);
   parseLimits(root.at("limits"), board.limits);
+  if (auto scan = root.find("scan")) parseScan(*scan, board.scan);
   if (auto buses = root.find("buses")) parseBuses(*buses, board.buses);
   if (auto drives = root.find("drives")) parseDrives(*drives, board.drives);
   if (auto sensors = root.find("sensors")) {

@@ -8,17 +8,6 @@ namespace ius::board {
 
 namespace {
 
-void parseFriction(const YamlField& field, GazFriction& friction) {
-  field.allowKeys({"phi1", "phi2", "phi3"});
-  const YamlField phi1 = field.at("phi1");
-  friction.phi1 = phi1.vector<kArmDof>();
-  if ((friction.phi1.array() < 0.0).any()) phi1.fail("7 friction amplitudes >= 0 (Nm)");
-  const YamlField phi2 = field.at("phi2");
-  friction.phi2 = phi2.vector<kArmDof>();
-  if ((friction.phi2.array() <= 0.0).any()) phi2.fail("7 sigmoid slopes > 0 (s/rad)");
-  friction.phi3 = field.at("phi3").vector<kArmDof>();
-}
-
 void parseNoise(const YamlField& field, SensorNoise& noise) {
   field.allowKeys({"joint_position_rad", "joint_velocity_rad_s", "force_n", "torque_nm"});
   if (auto f = field.find("joint_position_rad")) noise.joint_position_rad = f->nonNegative();
@@ -53,7 +42,10 @@ void parsePlant(const YamlField& field, PlantConfig& plant) {
   if (auto f = field.find("timestep_s")) plant.timestep_s = f->numberIn(1.0e-5, 1.0e-2);
   if (auto f = field.find("seed"))
     plant.seed = static_cast<std::uint64_t>(f->integerIn(0, 1L << 62));
-  if (auto f = field.find("friction")) parseFriction(*f, plant.friction);
+  if (auto f = field.find("friction")) {
+    f->allowKeys({"phi1", "phi2", "phi3"});
+    parseFriction(*f, plant.friction);
+  }
   if (auto f = field.find("noise")) parseNoise(*f, plant.noise);
   if (auto f = field.find("tissue")) parseTissue(*f, plant.tissue);
 }

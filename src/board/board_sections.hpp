@@ -12,7 +12,9 @@ Offset parseOffset(const YamlField& field);
 void parseRobot(const YamlField& field, const std::filesystem::path& board_dir, Robot& robot);
 void parseControl(const YamlField& field, Control& control);
 void parseGains(const YamlField& field, Gains& gains);
+void parseFriction(const YamlField& field, GazFriction& friction);  // phi1..3, board_control.cpp
 void parseLimits(const YamlField& field, Limits& limits);
+void parseScan(const YamlField& field, Scan& scan);  // board_scan.cpp
 void parseBuses(const YamlField& field, std::vector<Bus>& buses);
 void parseDrives(const YamlField& field, std::vector<Drive>& drives);
 ForceTorqueSensor parseForceTorque(const YamlField& field);

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "control/model/model_builder.hpp"
+#include "control/surface/board_build_params.hpp"
 #include "drivers/can/virtual_bus.hpp"
 
 namespace ius::integration {
@@ -18,14 +19,18 @@ BusRig::BusRig(const board::Board& board, const BusRigOptions& options)
       prefix_("it" + std::to_string(getpid()) + "_" + std::to_string(g_rig_counter++) + "_") {
   period_ns_ = static_cast<std::int64_t>(1e9 / board_.control.rate_hz + 0.5);
   scene_ = sim::makeDomeScene(sim::defaultBaseTPhantom(), 40);
-  surface::SurfaceBuildParams build;
-  build.chart.origin = scene_.crown;
-  build.chart.s1_direction = Eigen::Vector3d::UnitX();
-  build.chart.focus_radius = 0.04;
-  const surface::SurfaceBuildResult built = surface::buildSurfaceModel(scene_.mesh, build);
+  // The tissue touches the exact mesh (the simulator's); the controller gets the board's
+  // scanning surface of the same mesh (smoothed orientation field).
+  surface::SurfaceBuildParams build = surface::buildParamsFromBoard(board_, scene_.crown);
+  build.orientation_smoothing_m = 0.0;
+  const surface::SurfaceBuildResult truth = surface::buildSurfaceModel(scene_.mesh, build);
+  if (!truth.ok()) throw std::runtime_error("rig: surface build failed: " + truth.error);
+  truth_surface_ = truth.model;
+  tissue_ = std::make_unique<sim::MeshTissue>(truth_surface_);
+  const surface::SurfaceBuildResult built =
+      surface::buildSurfaceModel(scene_.mesh, surface::buildParamsFromBoard(board_, scene_.crown));
   if (!built.ok()) throw std::runtime_error("rig: surface build failed: " + built.error);
   surface_ = built.model;
-  tissue_ = std::make_unique<sim::MeshTissue>(surface_);
 
   const model::Model robot = model::buildModel(board_);
   model::JointVector posture;

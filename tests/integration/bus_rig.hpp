@@ -53,7 +53,8 @@ class BusRig {
   std::string prefix_;
   can::ManualClock clock_{can::kNsPerS};
   sim::PhantomScene scene_;
-  std::shared_ptr<const surface::SurfaceModel> surface_;
+  std::shared_ptr<const surface::SurfaceModel> surface_;        // the controller's
+  std::shared_ptr<const surface::SurfaceModel> truth_surface_;  // the tissue's exact mesh
   std::unique_ptr<sim::MeshTissue> tissue_;
   std::unique_ptr<sim::BusSimulator> sim_;
   std::unique_ptr<apps::CanRobotIo> io_;

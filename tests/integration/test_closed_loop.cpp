@@ -1,9 +1,6 @@
 // Issue 3 item 8: the controller, the setpoints and the safety monitor in closed loop with the
 // MuJoCo plant and the Winkler tissue, on the plane, the sphere cap and the brain dome.
 //
-// Cases tagged [.known_failure] fail today for the reasons in the comment at each (issue 3 is
-// open on them). They are hidden, so the suite does not run them and cannot pretend they pass:
-// run them with `test_closed_loop "[known_failure]"`, and drop the tag when they pass.
 #include <algorithm>
 #include <cmath>
 #include <iostream>
@@ -56,13 +53,20 @@ double seriesPrediction(ClosedLoopRig& rig, const Eigen::Isometry3d& tcp, double
   return rig.tissueForceAt(tcp, 0.5 * (lo + hi));
 }
 
+RigOptions rigOptions(Phantom phantom, double start_height_m) {
+  RigOptions options;
+  options.phantom = phantom;
+  options.start_height_m = start_height_m;
+  return options;
+}
+
 bool safetyIntervened(const std::vector<TraceRow>& trace) {
   return std::any_of(trace.begin(), trace.end(), [](const TraceRow& r) { return r.status != 0; });
 }
 
 // (a) and (b): ramp d_d from 5 mm above the surface to 4 mm into it, then hold for 1 s.
 void approachAndHold(Phantom phantom) {
-  ClosedLoopRig rig(RigOptions{phantom, 0.005, 1, true, true, {}});
+  ClosedLoopRig rig(rigOptions(phantom, 0.005));
   const double d_hold = -0.004;
   REQUIRE(rig.setpoints().pushDepth(d_hold) == ius::controller::PushResult::kOk);
   runUntilIdle(rig, 1.0, 4.0);
@@ -116,7 +120,7 @@ struct ScanFigures {
 
 // (c): contact at d_d = -1 mm, then a raster of two 20 mm lines 4 mm apart at 10 mm/s.
 ScanFigures rasterScan(Phantom phantom) {
-  ClosedLoopRig rig(RigOptions{phantom, 0.003, 1, true, true, {}});
+  ClosedLoopRig rig(rigOptions(phantom, 0.003));
   REQUIRE(rig.setpoints().pushDepth(-0.001) == ius::controller::PushResult::kOk);
   runUntilIdle(rig, 0.5, 3.0);
   rig.loop().clearTrace();
@@ -167,9 +171,16 @@ void checkScan(const ScanFigures& f) {
   CHECK(f.alignment_rms_deg <= 2.0);
 }
 
-// (d): contact at d_d = -4 mm, then d_d towards -40 mm until the monitor retreats.
+// (d): contact at d_d = -4 mm, then d_d towards -40 mm until the monitor retreats. On the
+// dome's crown the face touches only in part: at the board's 300 N/m (full face) the 12 mm
+// penetration limit fires first, at ~2.7 N. This case tests the force watch, so the tissue is
+// set to the stiff end of 10 wt% gelatine (500 N/m over the face).
 void pushPastForceLimit(Phantom phantom) {
-  ClosedLoopRig rig(RigOptions{phantom, 0.003, 1, true, true, {}});
+  RigOptions options = rigOptions(phantom, 0.003);
+  options.adjust_board = [](ius::board::Board& board) {
+    board.plant->tissue.winkler_modulus_n_per_m3 = 500.0 / (0.040 * 0.012);
+  };
+  ClosedLoopRig rig(options);
   const double limit = rig.board().limits.force.contact_limit_n;
   REQUIRE(rig.setpoints().pushDepth(-0.004) == ius::controller::PushResult::kOk);
   runUntilIdle(rig, 0.3, 3.0);
@@ -209,13 +220,8 @@ TEST_CASE("(a, b) Sphere: approach, contact by ramping d_d, hold at the series s
   approachAndHold(Phantom::kSphere);
 }
 
-// Fails today: during the approach the probe speed passes 0.05 m/s and the monitor stops
-// (category 1). The kicks come from J_rho jumping where the closest point falls on an edge or
-// vertex feature: closestPoint() then keeps only the along-edge part of ds/dp (zero at a
-// vertex), so rho_dot and the task force jump for a cycle (the folds of the dome make this
-// frequent).
 TEST_CASE("(a, b) Dome: approach, contact by ramping d_d, hold at the series stiffness",
-          "[closed_loop][.known_failure]") {
+          "[closed_loop]") {
   approachAndHold(Phantom::kDome);
 }
 
@@ -223,16 +229,12 @@ TEST_CASE("(c) Plane: raster at 10 mm/s tracks d and the normal", "[closed_loop]
   checkScan(rasterScan(Phantom::kPlane));
 }
 
-// Fails today: the uncompensated Gaz joint friction makes the probe stick and slip (|d - d_d|
-// RMS 0.64 mm with friction, 0.22 mm without), and edge-feature J_rho jumps hit the torque rate
-// limit (1 Nm per cycle).
-TEST_CASE("(c) Sphere: raster at 10 mm/s tracks d and the normal", "[closed_loop][.known_failure]") {
+TEST_CASE("(c) Sphere: raster at 10 mm/s tracks d and the normal", "[closed_loop]") {
   checkScan(rasterScan(Phantom::kSphere));
 }
 
-// Fails today: see the dome approach above (edge-feature J_rho jumps; category-1 stop).
 TEST_CASE("(c) Dome: raster at 10 mm/s, no torque step at edges compared with the plane",
-          "[closed_loop][.known_failure]") {
+          "[closed_loop]") {
   const ScanFigures plane = rasterScan(Phantom::kPlane);
   const ScanFigures dome = rasterScan(Phantom::kDome);
   checkScan(dome);
@@ -243,8 +245,6 @@ TEST_CASE("(d) Plane: past the force limit the monitor retreats within 2 cycles"
   pushPastForceLimit(Phantom::kPlane);
 }
 
-// Fails today: the category-1 stop of the dome approach (above) comes first.
-TEST_CASE("(d) Dome: past the force limit the monitor retreats within 2 cycles",
-          "[closed_loop][.known_failure]") {
+TEST_CASE("(d) Dome: past the force limit the monitor retreats within 2 cycles", "[closed_loop]") {
   pushPastForceLimit(Phantom::kDome);
 }

@@ -195,7 +195,8 @@ TEST_CASE("the reflex retreat pulls the probe back along the normal, holding ori
   SafetyOutput out = rig.step();
   REQUIRE(out.state == SafetyState::kRetreat);
   CHECK((rig.data.retreat_target - (rig.tcp.translation + Vector3(0, 0, 0.01))).norm() < 1e-12);
-  // The override ramps at the board's torque rate; once ramped it is g + J_v^T K (target - p).
+  // The override ramps at the board's torque rate; once ramped (the probe at rest) it is
+  // g + J_v^T D v_pull, v_pull = K / D (target - p) capped at the retreat speed.
   const double max_step = rig.model.limits.joints.torque_rate_max_nm_per_s * rig.model.period_s;
   JointVector previous = out.tau;
   rig.input.force.setZero();  // the latch holds after the force is gone
@@ -207,9 +208,11 @@ TEST_CASE("the reflex retreat pulls the probe back along the normal, holding ori
   }
   model::Jacobian j;
   model::frameJacobian(rig.model.robot, rig.reference, rig.model.tcp_frame, j);
+  const double pull_speed = std::min(0.01 * rig.model.retreat_stiffness / rig.model.retreat_damping,
+                                     rig.model.retreat_speed_m_s);
   const JointVector expected =
       model::computeGravity(rig.model.robot, rig.reference) +
-      j.topRows<3>().transpose() * Vector3(0, 0, 0.01 * rig.model.retreat_stiffness);
+      j.topRows<3>().transpose() * Vector3(0, 0, rig.model.retreat_damping * pull_speed);
   CHECK((out.tau - expected).norm() < 1e-9);
   // An explicit reset returns control to the controller and is logged.
   safetyReset(rig.data, rig.input.cycle);

@@ -3,9 +3,9 @@
 
 #include <catch2/catch.hpp>
 
+#include "control/model/joint_friction.hpp"
 #include "control/model/model.hpp"
 #include "control/model/model_builder.hpp"
-#include "sim/plant/gaz_friction.hpp"
 #include "sim/plant/plant.hpp"
 #include "sim_test_board.hpp"
 
@@ -14,11 +14,11 @@ using ius::sim::JointVector;
 TEST_CASE("Gaz friction: zero at rest, sigmoid slope and saturation as the formula says") {
   const auto board = ius::sim::testing::simBoard();
   const auto& f = board.plant->friction;
-  CHECK(ius::sim::gazFrictionTorque(f, JointVector::Zero()).cwiseAbs().maxCoeff() < 1e-15);
+  CHECK(ius::model::gazFrictionTorque(f, JointVector::Zero()).cwiseAbs().maxCoeff() < 1e-15);
 
   // Far from rest the sigmoid saturates at phi1 - offset (forward) and -offset (backward).
-  const JointVector fast = ius::sim::gazFrictionTorque(f, JointVector::Constant(50.0));
-  const JointVector back = ius::sim::gazFrictionTorque(f, JointVector::Constant(-50.0));
+  const JointVector fast = ius::model::gazFrictionTorque(f, JointVector::Constant(50.0));
+  const JointVector back = ius::model::gazFrictionTorque(f, JointVector::Constant(-50.0));
   for (int i = 0; i < 7; ++i) {
     const double offset = f.phi1[i] / (1.0 + std::exp(-f.phi2[i] * f.phi3[i]));
     CHECK(fast[i] == Approx(f.phi1[i] - offset).epsilon(1e-9));
@@ -26,8 +26,8 @@ TEST_CASE("Gaz friction: zero at rest, sigmoid slope and saturation as the formu
   }
   // Slope at rest (viscous-like near zero) against a central finite difference.
   const double h = 1e-6;
-  const JointVector slope = (ius::sim::gazFrictionTorque(f, JointVector::Constant(h)) -
-                             ius::sim::gazFrictionTorque(f, JointVector::Constant(-h))) /
+  const JointVector slope = (ius::model::gazFrictionTorque(f, JointVector::Constant(h)) -
+                             ius::model::gazFrictionTorque(f, JointVector::Constant(-h))) /
                             (2 * h);
   for (int i = 0; i < 7; ++i) {
     const double e = std::exp(-f.phi2[i] * f.phi3[i]);
@@ -64,7 +64,7 @@ TEST_CASE("The plant decelerates a spinning joint by the friction torque") {
   ius::model::forwardKinematics(model, data, q0);
   const auto mass = ius::model::computeMassMatrix(model, data);
   const JointVector torque = mass * (plant.lastAcceleration() - reference.lastAcceleration());
-  const JointVector expected = -ius::sim::gazFrictionTorque(board.plant->friction, qdot0);
+  const JointVector expected = -ius::model::gazFrictionTorque(board.plant->friction, qdot0);
   INFO("friction torque seen " << torque.transpose() << "\nexpected " << expected.transpose());
   CHECK((torque - expected).cwiseAbs().maxCoeff() < 1e-6);
   CHECK(expected[6] < -0.1);  // the test exercises a real torque

@@ -52,7 +52,14 @@ std::filesystem::path boardCopyWith(const std::string& from, const std::string& 
 }  // namespace
 
 TEST_CASE("A bad plant field is rejected naming the field and the value") {
-  const auto dir = boardCopyWith("phi2: [5.1181,", "phi2: [-5.1181,");
+  // The plant's phi2 (the one followed by the noise section; gains.friction_compensation has the
+  // same numbers).
+  const std::string plant_phi =
+      "    phi3: [0.039533, 0.025882, -0.04607, 0.036194, 0.026226, "
+      "-0.021047, 0.0035526]\n  noise:";
+  const auto dir = boardCopyWith(
+      "phi2: [5.1181, 9.0657, 10.136, 5.5903, 8.3469, 17.133, 10.336]\n" + plant_phi,
+      "phi2: [-5.1181, 9.0657, 10.136, 5.5903, 8.3469, 17.133, 10.336]\n" + plant_phi);
   try {
     ius::board::loadBoard(dir);
     FAIL("loadBoard accepted a negative phi2");

@@ -26,6 +26,7 @@
 #include "control/runtime/command_server.hpp"
 #include "control/runtime/rt_check.hpp"
 #include "control/runtime/rt_thread.hpp"
+#include "control/surface/board_build_params.hpp"
 #include "control/surface/surface_model.hpp"
 #include "control/surface/surface_slot.hpp"
 #include "drivers/can/shared_clock.hpp"
@@ -193,15 +194,13 @@ int run(const Options& options, const ius::board::Board& board) {
   hooks.distance_to = [](const geometry::TriangleMesh&) -> std::optional<double> {
     return std::nullopt;  // the probe point is not exported yet: the policy decides on contact
   };
-  hooks.swap_in = [&surface_slot](std::shared_ptr<const geometry::TriangleMesh> mesh) {
-    surface::SurfaceBuildParams build;
-    build.chart.focus_radius = 0.04;
+  hooks.swap_in = [&surface_slot, &board](std::shared_ptr<const geometry::TriangleMesh> mesh) {
     // The chart origin: the mesh's highest vertex (the top of the phantom).
     Eigen::Vector3d top = mesh->vertices.empty() ? Eigen::Vector3d::Zero() : mesh->vertices[0];
     for (const auto& v : mesh->vertices) {
       if (v.z() > top.z()) top = v;
     }
-    build.chart.origin = top;
+    const surface::SurfaceBuildParams build = surface::buildParamsFromBoard(board, top);
     const surface::SurfaceBuildResult built = surface::buildSurfaceModel(*mesh, build);
     if (!built.ok()) {
       std::fprintf(stderr, "ius-control: mesh rejected by the surface build: %s\n",

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "control/controller/torque_limits.hpp"
+#include "control/model/joint_friction.hpp"
 
 namespace ius::controller {
 namespace {
@@ -69,6 +70,11 @@ void validateControllerModel(const ControllerModel& model) {
   requireNonNegative("gains.nullspace.damping", model.nullspace_damping);
   requirePositive("limits.joints.torque_rate_max_nm_per_s", model.torque_rate_max_nm_per_s);
   requirePositive("mobility_floor", model.mobility_floor);
+  requireNonNegative("turn_rate_filter_s", model.turn_rate_filter_s);
+  const double fraction = model.friction_compensation.fraction;
+  if (!(fraction >= 0.0 && fraction <= 1.0)) {
+    reject("gains.friction_compensation.fraction", fraction, "a value in [0, 1]");
+  }
 }
 
 ControllerModel makeControllerModel(const board::Board& board, const model::Model& robot) {
@@ -85,8 +91,10 @@ ControllerModel makeControllerModel(const board::Board& board, const model::Mode
   model.nullspace_damping = board.gains.nullspace.damping;
   model.posture = board.gains.nullspace.posture;
   model.gravity_comp_damping = board.gains.gravity_comp_damping;
+  model.friction_compensation = board.gains.friction_compensation;
   model.torque_max = board.limits.joints.torque_max;
   model.torque_rate_max_nm_per_s = board.limits.joints.torque_rate_max_nm_per_s;
+  model.orientation_jacobian = board.gains.surface.orientation_jacobian;
   validateControllerModel(model);
   return model;
 }
@@ -94,6 +102,7 @@ ControllerModel makeControllerModel(const board::Board& board, const model::Mode
 void initControllerData(const ControllerModel& model, ControllerData& data) {
   data.kinematics_valid = false;
   data.has_previous = false;
+  data.turn_rate_valid = false;
   data.task_stiffness = model.surface_stiffness.asDiagonal();
   data.joint_stiffness = model.joint_stiffness.asDiagonal();
 }
@@ -154,6 +163,7 @@ StepStatus controllerStep(const ControllerModel& model, ControllerData& data,
     }
   }
 
+  if (applied != ControlMode::kSurfaceImpedance) data.turn_rate_valid = false;
   switch (applied) {
     case ControlMode::kGravityCompensation:
       gravityCompensation(model, data, input.qdot, tau);
@@ -166,29 +176,58 @@ StepStatus controllerStep(const ControllerModel& model, ControllerData& data,
         applied = ControlMode::kGravityCompensation;
         break;
       }
+      data.qdot_desired = input.joint.velocity;
       tau.noalias() = data.joint_stiffness * (input.joint.position - input.q);
       tau.noalias() += data.joint_damping * (input.joint.velocity - input.qdot);
       tau += data.robot.gravity_torque;
       break;
     }
     case ControlMode::kSurfaceImpedance: {
-      const TaskJacobian& j = data.coordinates.jacobian;
+      const TaskJacobian& j = model.orientation_jacobian == board::OrientationJacobian::kExact
+                                  ? data.coordinates.jacobian
+                                  : data.coordinates.jacobian_decoupled;
       output.singular_directions = data.task_inertia_solver.compute(
           j, data.mass_inverse, model.mobility_floor, data.task_inertia);
       if (!data.task_damping_solver.compute(data.task_stiffness, data.task_inertia,
                                             model.surface_damping_ratio, data.task_damping)) {
         data.task_damping.setZero();
       }
-      data.rho_dot.noalias() = j * input.qdot;
+      data.rho_dot.noalias() = data.coordinates.jacobian * input.qdot;
       Vector6 error;
       error.head<3>() = input.surface.position - data.coordinates.rho.head<3>();
       error.tail<3>() = -data.coordinates.rho.tail<3>();  // eps_d = 0: R_d itself is commanded
       Vector6 rate_error;
       rate_error.head<3>() = input.surface.velocity - data.rho_dot.head<3>();
-      rate_error.tail<3>() = -data.rho_dot.tail<3>();
+      if (model.orientation_jacobian == board::OrientationJacobian::kExact) {
+        rate_error.tail<3>() = -data.rho_dot.tail<3>();
+      } else {
+        const Vector3 omega = data.tcp_jacobian.bottomRows<3>() * input.qdot;
+        const Vector3 turn_rate =
+            data.coordinates.desired_rotation_rate * (data.tcp_jacobian.topRows<3>() * input.qdot);
+        const double alpha = model.period_s / (model.turn_rate_filter_s + model.period_s);
+        if (data.turn_rate_valid) {
+          data.turn_rate_filtered += alpha * (turn_rate - data.turn_rate_filtered);
+        } else {
+          data.turn_rate_filtered = turn_rate;
+          data.turn_rate_valid = true;
+        }
+        rate_error.tail<3>() = -data.coordinates.eps_rate * (omega - data.turn_rate_filtered);
+      }
       data.task_force.noalias() = data.task_stiffness * error;
       data.task_force.noalias() += data.task_damping * rate_error;
       data.tau_task.noalias() = j.transpose() * data.task_force;
+      // The joint motion the setpoint asks for (dynamically consistent inverse of J): it drives
+      // the friction feed-forward, which on the measured velocity would be negative damping.
+      Vector6 task_rate_desired = Vector6::Zero();
+      task_rate_desired.head<3>() = input.surface.velocity;
+      // Decoupled eps rows see the probe's own rotation: following the surface is a rotation
+      // at the surface's turning rate.
+      if (model.orientation_jacobian == board::OrientationJacobian::kDecoupled) {
+        task_rate_desired.tail<3>() = data.coordinates.eps_rate * data.turn_rate_filtered;
+      }
+      data.qdot_desired.noalias() =
+          data.mass_inverse * (data.scratch_jt_lambda_desired.noalias() =
+                                   j.transpose() * (data.task_inertia * task_rate_desired));
 
       // N = I - J^T Lambda J M^-1: the posture torque does not disturb the task dynamics.
       data.scratch_jt_lambda.noalias() = j.transpose() * data.task_inertia;
@@ -200,6 +239,13 @@ StepStatus controllerStep(const ControllerModel& model, ControllerData& data,
       tau = data.tau_task + data.tau_nullspace + data.robot.gravity_torque;
       break;
     }
+  }
+  data.tau_friction.setZero();
+  if (applied != ControlMode::kGravityCompensation && model.friction_compensation.fraction > 0.0) {
+    data.tau_friction =
+        model.friction_compensation.fraction *
+        model::gazFrictionTorque(model.friction_compensation.model, data.qdot_desired);
+    tau += data.tau_friction;
   }
   output.tau_unlimited = tau;
   if (!tau.allFinite()) return hold(StepStatus::kNonFiniteTorque);

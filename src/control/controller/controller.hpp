@@ -29,6 +29,7 @@ enum class ControlMode : std::uint8_t {
   kJointImpedance,       // tau = K_q (q_d - q) + D_q (qdot_d - qdot) + g(q)
   kSurfaceImpedance,     // tau = J_rho^T [K (rho_d - rho) + D (rhodot_d - rhodot)] + g + N tau_0
 };
+// Both impedance modes add the friction feed-forward (ControllerModel::friction_compensation).
 
 struct ControllerModel {
   model::Model robot;
@@ -46,10 +47,28 @@ struct ControllerModel {
   double nullspace_damping = 0.0;
   JointVector posture = JointVector::Zero();
   JointVector gravity_comp_damping = JointVector::Zero();
+  // Identified joint friction fed forward in the impedance modes, on the joint velocity the
+  // setpoint asks for (not the measured one: that would be negative damping where the arm has
+  // less friction than the model).
+  board::FrictionCompensation friction_compensation;
   JointVector torque_max = JointVector::Zero();
   double torque_rate_max_nm_per_s = 1000.0;
   // Floor on the eigenvalues of J_rho M^-1 J_rho^T (caps Lambda_rho at 1/floor near singularities).
   double mobility_floor = 1.0e-3;
+  // Which J maps the task force to torques (and defines Lambda_rho and the null space).
+  //  kExact: the exact J_rho. R_d depends on where the probe is, so the orientation potential
+  //    K_eps eps^2 / 2 also pulls the probe *along* the surface, by K_eps eps times the curvature
+  //    of the normal field: on the dome's gyri (curvature ~100 1/m) a 1 deg error pushes ~0.5 N
+  //    sideways, and that term's piecewise-linear derivative jumps at every triangle edge.
+  //  kDecoupled (default): the eps rows map the probe's own angular velocity only, so the
+  //    orientation stiffness turns the probe and nothing else; the surface's turning under the
+  //    moving probe stays in rhodot (exact J), where the damping acts on the relative rate.
+  board::OrientationJacobian orientation_jacobian = board::OrientationJacobian::kDecoupled;
+  // kDecoupled: the surface's turning rate under the probe, omega_d = W_d pdot, is piecewise
+  // constant over the mesh's faces (W_d comes from the interpolated normals). The eps damping
+  // tracks it through a first-order low-pass with this time constant, so that crossing a
+  // triangle edge ramps the damping torque instead of stepping it. 0 disables the filter.
+  double turn_rate_filter_s = 0.02;
 };
 
 // From the board (gains, torque limits, rate) and the robot model. The TCP frame is "probe_tcp".
@@ -109,7 +128,9 @@ struct ControllerData {
 
   SurfaceCoordinates coordinates;
   Vector6 rho_dot = Vector6::Zero();
-  Vector6 task_force = Vector6::Zero();  // K (rho_d - rho) + D (rhodot_d - rhodot)
+  Vector3 turn_rate_filtered = Vector3::Zero();  // omega_d after the low-pass (kDecoupled)
+  bool turn_rate_valid = false;                  // false: the next surface cycle restarts it
+  Vector6 task_force = Vector6::Zero();          // K (rho_d - rho) + D (rhodot_d - rhodot)
   Matrix6 task_stiffness = Matrix6::Zero();
   Matrix6 task_inertia = Matrix6::Zero();  // Lambda_rho (regularised)
   Matrix6 task_damping = Matrix6::Zero();  // D_rho
@@ -118,6 +139,9 @@ struct ControllerData {
   JointMatrix nullspace_projector = JointMatrix::Zero();  // N = I - J^T Lambda J M^-1
   JointVector tau_task = JointVector::Zero();
   JointVector tau_nullspace = JointVector::Zero();
+  JointVector tau_friction = JointVector::Zero();  // the feed-forward added this cycle
+  JointVector qdot_desired = JointVector::Zero();  // from the setpoint; drives tau_friction
+  JointVector scratch_jt_lambda_desired = JointVector::Zero();
   JointVector tau_previous = JointVector::Zero();
   bool has_previous = false;
 

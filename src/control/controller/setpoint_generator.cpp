@@ -48,6 +48,12 @@ const char* toString(PushResult result) {
 
 SetpointLimits setpointLimitsFromBoard(const board::Board& board) {
   SetpointLimits limits;
+  const auto from = [](const board::MotionLimit& limit) {
+    return MotionLimits{limit.velocity, limit.acceleration, limit.jerk};
+  };
+  limits.tangent = from(board.scan.tangent);
+  limits.normal = from(board.scan.normal);
+  limits.rotation = from(board.scan.rotation);
   limits.tangent.velocity = std::min(limits.tangent.velocity, board.limits.probe_speed_max_m_s);
   limits.normal.velocity = std::min(limits.normal.velocity, board.limits.probe_speed_max_m_s);
   return limits;

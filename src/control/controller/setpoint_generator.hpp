@@ -27,7 +27,7 @@ struct SetpointConfigError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Default limits with the tangent speed capped by the board's probe speed limit.
+// The board's scan limits, with the tangent and normal speeds capped by the probe speed limit.
 SetpointLimits setpointLimitsFromBoard(const board::Board& board);
 
 struct Waypoint {

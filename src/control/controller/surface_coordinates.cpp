@@ -61,13 +61,17 @@ bool computeSurfaceCoordinates(const model::Transform& tcp_pose,
   TaskJacobian jacobian;
   jacobian.topRows<2>() = point.ds_dp * linear;
   jacobian.row(2) = point.dd_dp.transpose() * linear;
-  jacobian.bottomRows<3>() = eps_rate * desired.transpose() * relative_angular;
+  const Matrix3 eps_rate_base = eps_rate * desired.transpose();
+  jacobian.bottomRows<3>() = eps_rate_base * relative_angular;
 
   if (!rho.allFinite() || !jacobian.allFinite()) return false;
   out.rho = rho;
   out.jacobian = jacobian;
+  out.jacobian_decoupled.topRows<3>() = jacobian.topRows<3>();
+  out.jacobian_decoupled.bottomRows<3>() = eps_rate_base * angular;
   out.desired_rotation = desired;
   out.desired_rotation_rate = rotation_rate;
+  out.eps_rate = eps_rate_base;
   out.error = error;
   const double cos_axis = std::clamp(-n.dot(tcp_pose.rotation.col(2)), -1.0, 1.0);
   out.axis_misalignment_rad = std::acos(cos_axis);

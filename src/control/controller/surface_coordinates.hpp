@@ -11,13 +11,18 @@ namespace ius::controller {
 
 struct SurfaceCoordinates {
   Vector6 rho = Vector6::Zero();
-  TaskJacobian jacobian = TaskJacobian::Zero();
+  TaskJacobian jacobian = TaskJacobian::Zero();  // exact: rhodot = J qdot
+  // J with R_d held fixed in the eps rows (they map the probe's own angular velocity only): the
+  // surface's turning under a moving probe is left to the rate term instead of the stiffness.
+  TaskJacobian jacobian_decoupled = TaskJacobian::Zero();
   // Desired probe rotation R_d in the base frame: the probe z-axis along -n, its x-axis along
   // t1 rotated by the commanded angle psi about the normal.
   Matrix3 desired_rotation = Matrix3::Identity();
   // Angular velocity of R_d per unit TCP velocity (omega_d = W_d pdot), from the derivatives of
   // the smooth normal and tangent; it is what keeps J_rho exact on curved surfaces.
   Matrix3 desired_rotation_rate = Matrix3::Zero();
+  // d eps / d omega for an angular velocity omega in the base frame: eps_dot = E (omega - omega_d).
+  Matrix3 eps_rate = Matrix3::Zero();
   // Error rotation R_d^T R as a unit quaternion with w >= 0; eps is its vector part.
   Eigen::Quaterniond error = Eigen::Quaterniond::Identity();
   // Angle between the probe z-axis and -n (rad), for monitoring.

@@ -1,4 +1,4 @@
 ius_add_library(ius_model
-  SOURCES kinematics.cpp dynamics.cpp model_builder.cpp
+  SOURCES kinematics.cpp dynamics.cpp joint_friction.cpp model_builder.cpp
   PUBLIC_LIBS Eigen3::Eigen ius_board
   PRIVATE_LIBS PkgConfig::URDFDOM)

@@ -174,6 +174,7 @@ SafetyModel makeSafetyModel(const board::Board& board, const model::Model& robot
   model.retreat_damping = 2.0 * std::sqrt(model.retreat_stiffness * 2.0);
   model.retreat_rot_damping = 2.0 * std::sqrt(model.retreat_rot_stiffness * 0.02);
   model.joint_damping = board.gains.gravity_comp_damping;
+  model.retreat_speed_m_s = 0.5 * board.limits.probe_speed_max_m_s;
   return model;
 }
 
@@ -316,9 +317,15 @@ SafetyState safetyStep(const SafetyModel& model, SafetyData& data, const SafetyI
       tau = input.tau_command;
       break;
     case SafetyState::kRetreat: {
-      const Vector3 force =
-          model.retreat_stiffness * (data.retreat_target - data.tcp_pose.translation) -
-          model.retreat_damping * tcp_velocity;
+      // A spring to the target whose pull is capped at retreat_speed: the reflex must not trip
+      // the probe-speed watch on its own way out (an uncapped 10 mm step peaks near 0.07 m/s).
+      Vector3 velocity_wanted = (model.retreat_stiffness / model.retreat_damping) *
+                                (data.retreat_target - data.tcp_pose.translation);
+      const double speed_wanted = velocity_wanted.norm();
+      if (speed_wanted > model.retreat_speed_m_s) {
+        velocity_wanted *= model.retreat_speed_m_s / speed_wanted;
+      }
+      const Vector3 force = model.retreat_damping * (velocity_wanted - tcp_velocity);
       const Eigen::AngleAxisd turn(data.retreat_rotation * data.tcp_pose.rotation.transpose());
       const Vector3 moment = model.retreat_rot_stiffness * turn.angle() * turn.axis() -
                              model.retreat_rot_damping * tcp_angular;

@@ -37,6 +37,7 @@ struct SafetyModel {
   double retreat_damping = 60.0;        // N s/m
   double retreat_rot_stiffness = 30.0;  // Nm/rad
   double retreat_rot_damping = 2.0;     // Nm s/rad
+  double retreat_speed_m_s = 0.025;     // cap on the spring's pull: half the probe speed limit
   JointVector joint_damping = JointVector::Zero();  // Nm s/rad: retreat and stop-1 braking
 };
 

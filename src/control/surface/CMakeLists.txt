@@ -1,4 +1,4 @@
 find_package(fcl 0.7 REQUIRED)
 ius_add_library(ius_surface
-  SOURCES surface_chart.cpp surface_model.cpp surface_slot.cpp closest_point.cpp
-  PUBLIC_LIBS ius_geometry Eigen3::Eigen fcl)
+  SOURCES board_build_params.cpp surface_chart.cpp orientation_field.cpp surface_model.cpp surface_slot.cpp closest_point.cpp
+  PUBLIC_LIBS ius_board ius_geometry Eigen3::Eigen fcl)

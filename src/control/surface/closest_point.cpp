@@ -42,7 +42,7 @@ void addFaceDerivatives(const SurfaceModel& model, int t, double weight, FieldDe
     const Eigen::RowVector3d gradient =
         (n2a.cross(v[(k + 2) % 3] - v[(k + 1) % 3]) * scale).transpose();
     const std::size_t vk = static_cast<std::size_t>(tri[k]);
-    out.dm.noalias() += model.vertex_normals[vk] * gradient;
+    out.dm.noalias() += model.orientation_normals[vk] * gradient;
     out.du.noalias() += model.chart.direction1[vk] * gradient;
     out.ds.noalias() += model.chart.s[vk] * gradient;
   }
@@ -233,7 +233,7 @@ bool closestPoint(const SurfaceModel& model, QueryScratch& scratch, const Vec3& 
   Eigen::Vector2d s = Eigen::Vector2d::Zero();
   for (int k = 0; k < 3; ++k) {
     const std::size_t vk = static_cast<std::size_t>(tri[k]);
-    m += lambda[k] * model.vertex_normals[vk];
+    m += lambda[k] * model.orientation_normals[vk];
     u += lambda[k] * model.chart.direction1[vk];
     s += lambda[k] * model.chart.s[vk];
   }
@@ -248,8 +248,7 @@ bool closestPoint(const SurfaceModel& model, QueryScratch& scratch, const Vec3& 
       addFaceDerivatives(model, t, 1.0, fields);
       break;
     case SurfaceFeature::kEdge: {
-      const int edge =
-          model.triangle_edges[static_cast<std::size_t>(t)][best_hit.feature_index];
+      const int edge = model.triangle_edges[static_cast<std::size_t>(t)][best_hit.feature_index];
       const Eigen::Vector2i& sides = model.edge_triangles[static_cast<std::size_t>(edge)];
       const int other = sides[0] == t ? sides[1] : sides[0];
       if (other < 0) {

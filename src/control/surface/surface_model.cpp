@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "control/surface/closest_point.hpp"
+#include "control/surface/orientation_field.hpp"
 
 namespace ius::surface {
 
@@ -58,6 +59,11 @@ SurfaceBuildResult buildSurfaceModel(geometry::TriangleMesh mesh,
   const auto build_start = std::chrono::steady_clock::now();
   if (auto error = geometry::validateMesh(mesh, params.limits)) {
     result.error = "mesh: " + *error;
+    return result;
+  }
+  if (!(params.orientation_smoothing_m >= 0.0) || !std::isfinite(params.orientation_smoothing_m)) {
+    result.error = "orientation_smoothing_m = " + std::to_string(params.orientation_smoothing_m) +
+                   ": expected a finite value >= 0";
     return result;
   }
   try {
@@ -135,17 +141,19 @@ SurfaceBuildResult buildSurfaceModel(geometry::TriangleMesh mesh,
     // Triangles around each vertex (CSR), by counting then filling.
     model->vertex_triangle_offsets.assign(n + 1, 0);
     for (const Eigen::Vector3i& tri : mesh.triangles) {
-      for (int k = 0; k < 3; ++k) ++model->vertex_triangle_offsets[static_cast<std::size_t>(tri[k]) + 1];
+      for (int k = 0; k < 3; ++k)
+        ++model->vertex_triangle_offsets[static_cast<std::size_t>(tri[k]) + 1];
     }
     for (std::size_t v = 0; v < n; ++v) {
       model->vertex_triangle_offsets[v + 1] += model->vertex_triangle_offsets[v];
     }
     model->vertex_triangles.resize(3 * m);
-    std::vector<int> fill(model->vertex_triangle_offsets.begin(), model->vertex_triangle_offsets.end() - 1);
+    std::vector<int> fill(model->vertex_triangle_offsets.begin(),
+                          model->vertex_triangle_offsets.end() - 1);
     for (std::size_t t = 0; t < m; ++t) {
       for (int k = 0; k < 3; ++k) {
-        model->vertex_triangles[static_cast<std::size_t>(fill[static_cast<std::size_t>(mesh.triangles[t][k])]++)] =
-            static_cast<int>(t);
+        model->vertex_triangles[static_cast<std::size_t>(
+            fill[static_cast<std::size_t>(mesh.triangles[t][k])]++)] = static_cast<int>(t);
       }
     }
 
@@ -179,6 +187,14 @@ SurfaceBuildResult buildSurfaceModel(geometry::TriangleMesh mesh,
     std::optional<std::string> chart_error;
     try {
       chart_error = buildChart(mesh, params.chart, model->chart);
+      if (!chart_error) {
+        model->build_timings.chart_ms = millisecondsSince(chart_start);
+        const auto orientation_start = std::chrono::steady_clock::now();
+        model->orientation_normals = smoothOrientationNormals(
+            mesh, model->chart, model->vertex_normals, params.orientation_smoothing_m);
+        model->orientation_smoothing_m = std::max(0.0, params.orientation_smoothing_m);
+        model->build_timings.orientation_ms = millisecondsSince(orientation_start);
+      }
     } catch (...) {
       bvh_thread.join();
       throw;
@@ -188,7 +204,6 @@ SurfaceBuildResult buildSurfaceModel(geometry::TriangleMesh mesh,
       result.error = "chart: " + *chart_error;
       return result;
     }
-    model->build_timings.chart_ms = millisecondsSince(chart_start);
     model->build_timings.chart_cpu_ms = threadCpuMs() - chart_cpu_start;
     model->build_timings.bvh_cpu_ms = bvh_cpu_ms;
     model->build_timings.bvh_ms = bvh_ms;

@@ -3,8 +3,9 @@
 // RT path and immutable afterwards (share it as std::shared_ptr<const SurfaceModel>):
 //   - the validated mesh (base frame, metres, triangles counter-clockwise from outside);
 //   - normals: per-face unit normals; per-vertex angle-weighted normals (Baerentzen & Aanaes),
-//     which are both the vertex pseudo-normals (sign of d) and the vertex normals that the query
-//     interpolates for the smooth normal; per-edge pseudo-normals (sum of adjacent face normals);
+//     the vertex pseudo-normals (sign of d); per-edge pseudo-normals (sum of adjacent face
+//     normals); and the orientation normals, which the query interpolates for the smooth normal
+//     (the angle-weighted ones smoothed over the probe footprint, see orientation_field.hpp);
 //   - the chart: per-vertex (s1, s2) and unit chart directions (see surface_chart.hpp);
 //   - FCL's BVHModel<OBBRSS> over the triangles, which the RT query traverses itself.
 // buildSurfaceModel() validates and returns either the model or a message naming the bad field.
@@ -45,6 +46,9 @@ struct SurfaceModel {
   std::vector<Eigen::Vector3d> face_normals;    // unit, per triangle
   std::vector<Eigen::Vector3d> vertex_normals;  // unit, angle-weighted, per vertex
   std::vector<Eigen::Vector3d> edge_normals;    // unit pseudo-normal, per undirected edge
+  // Unit, per vertex: interpolated for SurfacePoint::normal and the desired probe orientation.
+  std::vector<Eigen::Vector3d> orientation_normals;
+  double orientation_smoothing_m = 0.0;  // the sigma they were smoothed with (0: none)
   // Per triangle, the edge index of its local edges (v0 v1), (v1 v2), (v2 v0).
   std::vector<Eigen::Vector3i> triangle_edges;
   // Per edge, its two triangles (the second is -1 on the mesh boundary), and per vertex its
@@ -65,7 +69,7 @@ struct SurfaceModel {
   // Wall times, and the CPU time of the chart and tree threads (the two run in parallel, so on
   // an unloaded machine the wall time is about normals + max(chart, bvh) CPU time).
   struct BuildTimings {
-    double normals_ms = 0.0, chart_ms = 0.0, bvh_ms = 0.0, total_ms = 0.0;
+    double normals_ms = 0.0, chart_ms = 0.0, orientation_ms = 0.0, bvh_ms = 0.0, total_ms = 0.0;
     double chart_cpu_ms = 0.0, bvh_cpu_ms = 0.0;
   } build_timings;
 };
@@ -73,6 +77,8 @@ struct SurfaceModel {
 struct SurfaceBuildParams {
   geometry::MeshLimits limits{};
   ChartParams chart{};
+  // Gaussian sigma (m, along the surface) of the orientation normals; 0 keeps the mesh's own.
+  double orientation_smoothing_m = 0.0;
 };
 
 struct SurfaceBuildResult {

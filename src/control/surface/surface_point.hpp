@@ -18,8 +18,9 @@ struct SurfacePoint {
   // pseudo-normal of the closest feature (face, edge or vertex), so it is exact for closed and
   // open meshes alike.
   double signed_distance = 0.0;
-  // Smooth unit normal: vertex normals interpolated with the barycentrics, so it is continuous
-  // when the closest point crosses an edge. It sets the desired probe orientation.
+  // Smooth unit normal: the model's orientation normals (the vertex normals, optionally smoothed
+  // over the probe footprint) interpolated with the barycentrics, so it is continuous when the
+  // closest point crosses an edge. It sets the desired probe orientation.
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
   // Tangent frame, columns (t1, t2, normal), right-handed; t1 is the interpolated chart
   // direction of s1 projected on the tangent plane. Continuous like the normal.

@@ -251,8 +251,8 @@ void Plant::step(double dt) {
       continue;
     }
     const JointVector qdot = Eigen::Map<const JointVector>(data_->qvel);
-    state_.tau_friction =
-        options_.joint_friction ? gazFrictionTorque(config_.friction, qdot) : JointVector::Zero();
+    state_.tau_friction = options_.joint_friction ? model::gazFrictionTorque(config_.friction, qdot)
+                                                  : JointVector::Zero();
     const JointVector net = state_.tau_applied - state_.tau_friction;
     for (int i = 0; i < kDof; ++i) data_->qfrc_applied[i] = net[i];
     applyContactWrench();

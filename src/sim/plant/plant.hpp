@@ -12,7 +12,7 @@
 #include <Eigen/Geometry>
 
 #include "board/board.hpp"
-#include "sim/plant/gaz_friction.hpp"
+#include "control/model/joint_friction.hpp"
 #include "sim/plant/sensor_noise.hpp"
 #include "sim/plant/tissue_surface.hpp"
 #include "sim/plant/winkler_contact.hpp"
@@ -22,6 +22,7 @@ struct mjData_;
 
 namespace ius::sim {
 
+using JointVector = board::JointArray;
 using JointMatrix = Eigen::Matrix<double, board::kArmDof, board::kArmDof>;
 using Vector6 = board::Vector6;
 

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "control/model/model_builder.hpp"
+#include "control/surface/board_build_params.hpp"
 #include "geometry/brain_dome.hpp"
 #include "geometry/mesh_generators.hpp"
 #include "sim/plant/winkler_contact.hpp"
@@ -30,20 +31,22 @@ board::JointArray homePosture() {
   return q;
 }
 
-board::Board rigBoard(const std::string& board_dir) {
+board::Board rigBoard(const RigOptions& options) {
+  const std::string& board_dir = options.board_dir;
   // Empty: the sim board of the source tree this was built from (tests, demo from a checkout).
   board::Board board =
       board::loadBoard(board_dir.empty() ? std::string(IUS_SOURCE_BOARDS_DIR) + "/sim" : board_dir);
   // A coarser face grid than the board's (same stiffness per area): fast enough for ASan runs.
   board.plant->tissue.samples_length = 10;
   board.plant->tissue.samples_width = 3;
+  if (options.adjust_board) options.adjust_board(board);
   return board;
 }
 
 // The phantom in its own frame, and the point where the scan starts: its top, or on the dome
 // the point near the top whose normal is closest to vertical (the probe starts aligned with it,
 // as after the approach of a real procedure).
-geometry::TriangleMesh phantomMesh(Phantom phantom, Eigen::Vector3d& start) {
+geometry::TriangleMesh phantomMesh(Phantom phantom, int dome_rings, Eigen::Vector3d& start) {
   switch (phantom) {
     case Phantom::kPlane: {
       geometry::PlaneParams params;
@@ -62,7 +65,7 @@ geometry::TriangleMesh phantomMesh(Phantom phantom, Eigen::Vector3d& start) {
     }
     case Phantom::kDome: {
       geometry::BrainDomeParams params;
-      params.rings = 40;
+      params.rings = dome_rings;
       const geometry::BrainDome dome(params);
       start = dome.levelCrown();
       return dome.mesh();
@@ -74,7 +77,7 @@ geometry::TriangleMesh phantomMesh(Phantom phantom, Eigen::Vector3d& start) {
 }  // namespace
 
 ClosedLoopRig::ClosedLoopRig(const RigOptions& options)
-    : board_(rigBoard(options.board_dir)),
+    : board_(rigBoard(options)),
       robot_(model::buildModel(board_)),
       controller_model_(controller::makeControllerModel(board_, robot_)),
       safety_model_(safety::makeSafetyModel(board_, robot_)),
@@ -94,18 +97,22 @@ ClosedLoopRig::ClosedLoopRig(const RigOptions& options)
 
   // Place the phantom so that its start point is start_height below the probe face.
   Eigen::Vector3d start = Eigen::Vector3d::Zero();
-  geometry::TriangleMesh mesh = phantomMesh(options.phantom, start);
+  geometry::TriangleMesh mesh = phantomMesh(options.phantom, options.dome_rings, start);
   const Eigen::Vector3d offset =
       tcp.translation() - Eigen::Vector3d(0, 0, options.start_height_m) - start;
   for (auto& v : mesh.vertices) v += offset;
-  surface::SurfaceBuildParams build;
-  build.chart.origin = offset + start;
-  build.chart.s1_direction = Eigen::Vector3d::UnitX();
-  build.chart.focus_radius = 0.04;
+  // The tissue touches the exact mesh; only the controller's orientation field is smoothed.
+  surface::SurfaceBuildParams build = surface::buildParamsFromBoard(board_, offset + start);
+  const double smoothing = build.orientation_smoothing_m;
+  build.orientation_smoothing_m = 0.0;
+  const surface::SurfaceBuildResult truth = surface::buildSurfaceModel(mesh, build);
+  if (!truth.ok()) throw std::runtime_error("rig: surface build failed: " + truth.error);
+  build.orientation_smoothing_m = smoothing;
   const surface::SurfaceBuildResult built = surface::buildSurfaceModel(std::move(mesh), build);
   if (!built.ok()) throw std::runtime_error("rig: surface build failed: " + built.error);
   surface_ = built.model;
-  tissue_ = std::make_unique<sim::MeshTissue>(surface_);
+  truth_surface_ = truth.model;
+  tissue_ = std::make_unique<sim::MeshTissue>(truth_surface_);
   plant_->setTissue(tissue_.get());
 
   // Start the setpoints where the probe is.
@@ -176,7 +183,7 @@ double ClosedLoopRig::tissueForceAt(const Eigen::Isometry3d& tcp, double d) {
   const surface::SurfacePoint point = truthPoint(tcp.translation());
   const Eigen::Matrix3d rotation = tcp.linear();
   const sim::WinklerContact contact(board_.plant->tissue);
-  sim::MeshTissue tissue(surface_);
+  sim::MeshTissue tissue(truth_surface_);
   const sim::ContactWrench wrench =
       contact.compute(tissue, rotation, point.point + d * point.normal, Eigen::Vector3d::Zero(),
                       Eigen::Vector3d::Zero());

@@ -2,6 +2,7 @@
 // The closed loop of issue 3 item 8, assembled from the real parts: the MuJoCo plant with the
 // Winkler tissue on a phantom mesh, and in the controller callback the surface query, the
 // setpoint generator, the impedance controller and the safety monitor, exactly in RT order.
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -26,7 +27,11 @@ struct RigOptions {
   std::uint64_t seed = 1;
   bool joint_friction = true;
   bool sensor_noise = true;
-  std::string board_dir;  // empty: the source tree's boards/sim
+  // BrainDomeParams::rings (6 rings^2 triangles): 80 gives ~38k triangles, 1.3 mm edges, near
+  // the density perception delivers; at 40 the 2.6 mm facets' edges show in the torque.
+  int dome_rings = 80;
+  std::string board_dir;                            // empty: the source tree's boards/sim
+  std::function<void(board::Board&)> adjust_board;  // e.g. a test isolating one safety watch
 };
 
 class ClosedLoopRig {
@@ -43,7 +48,8 @@ class ClosedLoopRig {
   // rho_d at the start: the probe's own (s1, s2, d, psi), so nothing jumps.
   const Eigen::Vector4d& start() const { return start_; }
 
-  // Truth: the probe TCP's signed distance and the surface normal at its closest point.
+  // Truth: the probe TCP's signed distance and the surface normal at its closest point (the
+  // normal at the probe-footprint scale: the orientation the procedure asks for).
   surface::SurfacePoint truthPoint(const Eigen::Vector3d& tcp);
   // The static tissue force (along the normal) for the probe with the orientation of `tcp`, its
   // centre at distance d along the normal from the surface point under `tcp`: the tissue half
@@ -59,7 +65,8 @@ class ClosedLoopRig {
   controller::ControllerData controller_data_;
   safety::SafetyModel safety_model_;
   safety::SafetyData safety_data_;
-  std::shared_ptr<const surface::SurfaceModel> surface_;
+  std::shared_ptr<const surface::SurfaceModel> surface_;        // the controller's
+  std::shared_ptr<const surface::SurfaceModel> truth_surface_;  // the tissue's exact mesh
   surface::QueryScratch scratch_;
   surface::QueryScratch truth_scratch_;
   surface::SurfacePoint point_;

@@ -1,11 +1,12 @@
-#include "sim/plant/gaz_friction.hpp"
+#include "control/model/joint_friction.hpp"
 
 #include <cmath>
 
-namespace ius::sim {
+namespace ius::model {
 
-JointVector gazFrictionTorque(const board::GazFriction& friction, const JointVector& qdot) {
-  JointVector tau;
+board::JointArray gazFrictionTorque(const board::GazFriction& friction,
+                                    const board::JointArray& qdot) {
+  board::JointArray tau;
   for (int i = 0; i < board::kArmDof; ++i) {
     const double phi1 = friction.phi1[i];
     const double phi2 = friction.phi2[i];
@@ -16,4 +17,4 @@ JointVector gazFrictionTorque(const board::GazFriction& friction, const JointVec
   return tau;
 }
 
-}  // namespace ius::sim
+}  // namespace ius::model

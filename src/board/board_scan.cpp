@@ -1,0 +1,30 @@
+// The optional `scan:` section: surface preparation (orientation smoothing, chart placement)
+// and the setpoint generator's limits. Absent fields keep Scan's defaults.
+#include "board/board_sections.hpp"
+
+namespace ius::board {
+
+namespace {
+
+void parseMotionLimit(const YamlField& field, MotionLimit& limit) {
+  field.allowKeys({"velocity", "acceleration", "jerk"});
+  if (auto f = field.find("velocity")) limit.velocity = f->positive();
+  if (auto f = field.find("acceleration")) limit.acceleration = f->positive();
+  if (auto f = field.find("jerk")) limit.jerk = f->positive();
+}
+
+}  // namespace
+
+void parseScan(const YamlField& field, Scan& scan) {
+  field.allowKeys({"orientation_smoothing_m", "chart_focus_radius_m", "chart_s1_direction",
+                   "tangent", "normal", "rotation"});
+  if (auto f = field.find("orientation_smoothing_m"))
+    scan.orientation_smoothing_m = f->numberIn(0.0, 0.05);
+  if (auto f = field.find("chart_focus_radius_m")) scan.chart_focus_radius_m = f->positive();
+  if (auto f = field.find("chart_s1_direction")) scan.chart_s1_direction = f->unitVector();
+  if (auto f = field.find("tangent")) parseMotionLimit(*f, scan.tangent);
+  if (auto f = field.find("normal")) parseMotionLimit(*f, scan.normal);
+  if (auto f = field.find("rotation")) parseMotionLimit(*f, scan.rotation);
+}
+
+}  // namespace ius::board
