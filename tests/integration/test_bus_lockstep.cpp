@@ -32,10 +32,7 @@ runtime::Command contactCommand(double d) {
 
 }  // namespace
 
-// Hidden while it fails: about 0.6 s after touch-down (d ~ -2 mm, 0.2 N) a lateral oscillation
-// (joints 1, 3, 4, 6, +-2-4 Nm) grows until the probe speed passes 0.05 m/s: category-1 stop.
-// Not the tissue friction (it also happens with mu = 0).
-TEST_CASE("bus lockstep: hold, then contact on the dome for 10 simulated seconds", "[.contact]") {
+TEST_CASE("bus lockstep: hold, then contact on the dome for 10 simulated seconds", "[contact]") {
   BusRig rig(simBoard(), BusRigOptions{});
   REQUIRE(rig.startup());
   const double t0 = rig.timeS();

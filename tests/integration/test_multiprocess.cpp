@@ -203,10 +203,8 @@ TEST_CASE("multi-process: ius-sim and ius-control hold the arm in lockstep over 
   CHECK(std::stod(r.control.at("contact_force_n")) < 0.3);
 }
 
-// Hidden while it fails: the touch-down oscillation of the in-process contact test (category-1
-// stop on the probe speed) happens here too.
 TEST_CASE("multi-process: hold, then contact on the dome for 10 simulated seconds",
-          "[.multiprocess]") {
+          "[multiprocess]") {
   const RunResult r = runProcesses(10.0, true);
   checkRun(r, 10.0);
   CHECK(std::stod(r.control.at("contact_force_n")) > 0.3);
