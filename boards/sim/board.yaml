@@ -66,6 +66,14 @@ limits:
   retreat_distance_m: 0.01
   stop1_duration_s: 0.3
 
+scan:                           # how a mesh becomes the scanning surface; rho_d limits
+  orientation_smoothing_m: 0.006  # normals averaged over ~half the 12 mm probe face width
+  chart_focus_radius_m: 0.04      # undistorted chart within 4 cm of the scan centre
+  chart_s1_direction: [1, 0, 0]   # s1 along the base x axis (projected on the surface)
+  tangent: {velocity: 0.01, acceleration: 0.05, jerk: 0.5}    # (s1, s2): m/s, m/s^2, m/s^3
+  normal: {velocity: 0.005, acceleration: 0.02, jerk: 0.2}    # d
+  rotation: {velocity: 0.5, acceleration: 1.0, jerk: 10.0}    # psi: rad/s, rad/s^2, rad/s^3
+
 buses:
   # 1 kHz CST needs ~113 us of wire time per drive on CAN FD (1 Mbit/s arbitration, 5 Mbit/s
   # data) against ~325 us on classical CAN: two FD buses carry the arm, the F/T sensor (classical,

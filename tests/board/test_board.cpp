@@ -4,8 +4,8 @@
 #include <fstream>
 #include <functional>
 
-#include <catch2/catch.hpp>
 #include <yaml-cpp/yaml.h>
+#include <catch2/catch.hpp>
 
 #include "board/board.hpp"
 #include "board/board_error.hpp"
@@ -60,6 +60,30 @@ TEST_CASE("the sim board loads with every section", "[board]") {
   REQUIRE(board.camera.has_value());
   REQUIRE(board.markers.has_value());
   CHECK(board.markers->ids.size() == 4);
+  CHECK(board.scan.orientation_smoothing_m == 0.006);
+  CHECK(board.scan.tangent.velocity == 0.01);
+  CHECK(board.gains.surface.orientation_jacobian == board::OrientationJacobian::kDecoupled);
+  CHECK(board.gains.friction_compensation.fraction == 0.8);
+  CHECK(board.gains.friction_compensation.model.phi1[3] == board.plant->friction.phi1[3]);
+}
+
+TEST_CASE("scan and friction-compensation fields are checked by name", "[board][bad-input]") {
+  const auto smoothing =
+      editedBoard("smoothing", [](YAML::Node& b) { b["scan"]["orientation_smoothing_m"] = -0.01; });
+  CHECK_THAT(loadError(smoothing), Contains("scan.orientation_smoothing_m = '-0.01'"));
+  const auto jerk = editedBoard("jerk", [](YAML::Node& b) { b["scan"]["normal"]["jerk"] = 0; });
+  CHECK_THAT(loadError(jerk), Contains("scan.normal.jerk = '0'") && Contains("> 0"));
+  const auto coupling = editedBoard("coupling", [](YAML::Node& b) {
+    b["gains"]["surface"]["orientation_jacobian"] = "approximate";
+  });
+  CHECK_THAT(loadError(coupling),
+             Contains("gains.surface.orientation_jacobian = 'approximate'") && Contains("exact"));
+  const auto fraction = editedBoard(
+      "fraction", [](YAML::Node& b) { b["gains"]["friction_compensation"]["fraction"] = 1.5; });
+  CHECK_THAT(loadError(fraction), Contains("gains.friction_compensation.fraction = '1.5'"));
+  const auto slope = editedBoard(
+      "slope", [](YAML::Node& b) { b["gains"]["friction_compensation"]["phi2"][0] = -1; });
+  CHECK_THAT(loadError(slope), Contains("gains.friction_compensation.phi2"));
 }
 
 TEST_CASE("a missing field names its path", "[board][bad-input]") {
@@ -70,7 +94,8 @@ TEST_CASE("a missing field names its path", "[board][bad-input]") {
 
 TEST_CASE("a wrong type names the value and what was expected", "[board][bad-input]") {
   const auto dir = editedBoard("type", [](YAML::Node& b) { b["control"]["rate_hz"] = "fast"; });
-  CHECK_THAT(loadError(dir), Contains("control.rate_hz = 'fast'") && Contains("expected a finite number"));
+  CHECK_THAT(loadError(dir),
+             Contains("control.rate_hz = 'fast'") && Contains("expected a finite number"));
 }
 
 TEST_CASE("an out-of-range value is rejected with the range", "[board][bad-input]") {
@@ -79,16 +104,14 @@ TEST_CASE("an out-of-range value is rejected with the range", "[board][bad-input
 }
 
 TEST_CASE("a negative force limit is rejected", "[board][bad-input]") {
-  const auto dir = editedBoard("force", [](YAML::Node& b) {
-    b["limits"]["force"]["contact_limit_n"] = -3;
-  });
+  const auto dir =
+      editedBoard("force", [](YAML::Node& b) { b["limits"]["force"]["contact_limit_n"] = -3; });
   CHECK_THAT(loadError(dir), Contains("limits.force.contact_limit_n = '-3'") && Contains("> 0"));
 }
 
 TEST_CASE("a force limit below its warning level is rejected", "[board][bad-input]") {
-  const auto dir = editedBoard("warn", [](YAML::Node& b) {
-    b["limits"]["force"]["contact_limit_n"] = 1.5;
-  });
+  const auto dir =
+      editedBoard("warn", [](YAML::Node& b) { b["limits"]["force"]["contact_limit_n"] = 1.5; });
   CHECK_THAT(loadError(dir), Contains("contact_limit_n = '1.5'") && Contains("contact_warn_n"));
 }
 
@@ -105,13 +128,13 @@ TEST_CASE("a list of the wrong length is rejected", "[board][bad-input]") {
     for (int i = 0; i < 5; ++i) stiffness.push_back(100);
     b["gains"]["surface"]["stiffness"] = stiffness;
   });
-  CHECK_THAT(loadError(dir), Contains("gains.surface.stiffness") && Contains("a list of 6 numbers"));
+  CHECK_THAT(loadError(dir),
+             Contains("gains.surface.stiffness") && Contains("a list of 6 numbers"));
 }
 
 TEST_CASE("joint limits must be ordered", "[board][bad-input]") {
-  const auto dir = editedBoard("order", [](YAML::Node& b) {
-    b["limits"]["joints"]["position_max"][3] = -3.5;
-  });
+  const auto dir =
+      editedBoard("order", [](YAML::Node& b) { b["limits"]["joints"]["position_max"][3] = -3.5; });
   CHECK_THAT(loadError(dir), Contains("limits.joints.position_max") && Contains("position_min"));
 }
 
@@ -138,7 +161,8 @@ TEST_CASE("a missing URDF is rejected with the folder searched", "[board][bad-in
 }
 
 TEST_CASE("a required tool frame is missing", "[board][bad-input]") {
-  const auto dir = editedBoard("frame", [](YAML::Node& b) { b["robot"]["frames"].remove("probe_tcp"); });
+  const auto dir =
+      editedBoard("frame", [](YAML::Node& b) { b["robot"]["frames"].remove("probe_tcp"); });
   CHECK_THAT(loadError(dir), Contains("robot.frames.probe_tcp") && Contains("(missing)"));
 }
 
@@ -146,7 +170,8 @@ TEST_CASE("a non-physical payload inertia is rejected", "[board][bad-input]") {
   const auto dir = editedBoard("inertia", [](YAML::Node& b) {
     b["robot"]["payloads"][1]["inertia"][2] = 1.0;  // izz > ixx + iyy
   });
-  CHECK_THAT(loadError(dir), Contains("robot.payloads[1].inertia") && Contains("triangle inequality"));
+  CHECK_THAT(loadError(dir),
+             Contains("robot.payloads[1].inertia") && Contains("triangle inequality"));
 }
 
 TEST_CASE("a keep-out plane needs a non-zero normal", "[board][bad-input]") {

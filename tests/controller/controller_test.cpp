@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "control/controller/controller.hpp"
+#include "control/model/joint_friction.hpp"
 #include "controller/analytic_surfaces.hpp"
 #include "controller/test_robot.hpp"
 #include "support/alloc_counter.hpp"
@@ -249,4 +250,61 @@ TEST_CASE("closed loop on the own rigid-body model: the probe settles on rho_d o
   CHECK(std::abs(data.coordinates.rho(2) - input.surface.position(2)) < 1e-4);
   CHECK(data.coordinates.rho.tail<3>().norm() < 1e-3);
   CHECK(qdot.norm() < 1e-2);
+}
+
+TEST_CASE("friction feed-forward follows the setpoint's motion, never the measured velocity") {
+  const ControllerModel cm = boardController();
+  REQUIRE(cm.friction_compensation.fraction > 0.0);
+  ControllerData data;
+  initControllerData(cm, data);
+  ControllerInput input;
+  input.mode = ControlMode::kSurfaceImpedance;
+  input.q = cm.posture;
+  const testing::AnalyticPlane plane = planeBelow(cm, input.q, 0.02);
+  updateKinematics(cm, data, input.q);
+  const surface::SurfacePoint point = plane.query(data.tcp_pose.translation);
+  input.surface_point = &point;
+  input.surface.position << point.s, point.signed_distance;
+  // The arm moving while the setpoint rests: no feed-forward (it would be negative damping).
+  input.qdot = JointVector::Constant(0.2);
+  ControllerOutput out;
+  REQUIRE(controllerStep(cm, data, input, out) == StepStatus::kOk);
+  CHECK(data.tau_friction.norm() == 0.0);
+  // The setpoint moving along s1 at 10 mm/s with the arm at rest: the joints it asks for move
+  // the probe that way, and the feed-forward is the model's friction at those velocities.
+  input.qdot.setZero();
+  input.surface.velocity = Vector3(0.01, 0.0, 0.0);
+  REQUIRE(controllerStep(cm, data, input, out) == StepStatus::kOk);
+  const Vector6 task_rate = data.coordinates.jacobian * data.qdot_desired;
+  CHECK(task_rate(0) == Approx(0.01).epsilon(1e-6));
+  CHECK(task_rate.segment<2>(1).norm() < 1e-9);
+  const JointVector expected =
+      cm.friction_compensation.fraction *
+      model::gazFrictionTorque(cm.friction_compensation.model, data.qdot_desired);
+  CHECK((data.tau_friction - expected).norm() < 1e-12);
+  CHECK(data.tau_friction.norm() > 0.0);
+}
+
+TEST_CASE("the decoupled eps rows map the probe's own angular velocity, the exact J is kept") {
+  const ControllerModel cm = boardController();
+  REQUIRE(cm.orientation_jacobian == board::OrientationJacobian::kDecoupled);
+  ControllerData data;
+  initControllerData(cm, data);
+  JointVector q = cm.posture;
+  q(1) += 0.2;
+  updateKinematics(cm, data, q);
+  testing::AnalyticSphere sphere;
+  sphere.centre = data.tcp_pose.translation - Vector3(0.01, 0.0, 0.09);
+  sphere.radius = 0.08;
+  const surface::SurfacePoint point = sphere.query(data.tcp_pose.translation);
+  SurfaceCoordinates c;
+  REQUIRE(computeSurfaceCoordinates(data.tcp_pose, data.tcp_jacobian, point, 0.3, c));
+  CHECK((c.jacobian_decoupled.topRows<3>() - c.jacobian.topRows<3>()).norm() == 0.0);
+  const Eigen::Matrix<double, 3, kDof> own = c.eps_rate * data.tcp_jacobian.bottomRows<3>();
+  CHECK((c.jacobian_decoupled.bottomRows<3>() - own).norm() < 1e-12);
+  // On a curved surface the exact rows differ by the surface's turning under the moving TCP.
+  const Eigen::Matrix<double, 3, kDof> turning =
+      c.eps_rate * c.desired_rotation_rate * data.tcp_jacobian.topRows<3>();
+  CHECK((c.jacobian.bottomRows<3>() - (own - turning)).norm() < 1e-12);
+  CHECK(turning.norm() > 1e-3);
 }

@@ -10,6 +10,7 @@
 #include "control/controller/controller.hpp"
 #include "control/model/model_builder.hpp"
 #include "control/safety/safety_monitor.hpp"
+#include "control/surface/board_build_params.hpp"
 #include "control/surface/closest_point.hpp"
 #include "geometry/brain_dome.hpp"
 #include "support/alloc_counter.hpp"
@@ -39,9 +40,8 @@ IUS_BENCH(control_step) {
   const Eigen::Vector3d offset(tcp.x(), tcp.y(), tcp.z() - params.height - 0.005);
   for (auto& v : mesh.vertices) v += offset;
   const std::size_t triangles = mesh.triangles.size();
-  ius::surface::SurfaceBuildParams build;
-  build.chart.origin = offset + Eigen::Vector3d(0, 0, params.height);
-  build.chart.focus_radius = 0.05;
+  const ius::surface::SurfaceBuildParams build = ius::surface::buildParamsFromBoard(
+      context.board, offset + Eigen::Vector3d(0, 0, params.height));
   const ius::surface::SurfaceBuildResult surface = ius::surface::buildSurfaceModel(mesh, build);
   if (!surface.ok()) {
     std::fprintf(stderr, "# control_step: surface build failed: %s\n", surface.error.c_str());

@@ -1,0 +1,130 @@
+// The orientation field (orientation_field.hpp): the normals that set the probe orientation,
+// smoothed over the probe footprint, while the distance keeps the exact mesh.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "control/surface/closest_point.hpp"
+#include "control/surface/surface_model.hpp"
+#include "geometry/brain_dome.hpp"
+#include "geometry/mesh_generators.hpp"
+#include "geometry/mesh_perturbation.hpp"
+
+using namespace ius;
+using Eigen::Vector3d;
+
+namespace {
+
+std::shared_ptr<const surface::SurfaceModel> build(const geometry::TriangleMesh& mesh, double sigma,
+                                                   const Vector3d& origin) {
+  surface::SurfaceBuildParams params;
+  params.chart.origin = origin;
+  params.chart.focus_radius = 0.04;
+  params.orientation_smoothing_m = sigma;
+  const auto result = surface::buildSurfaceModel(mesh, params);
+  INFO(result.error);
+  REQUIRE(result.ok());
+  return result.model;
+}
+
+double angle(const Vector3d& a, const Vector3d& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
+// The largest turn of the orientation normal per metre along an edge, over the edges whose
+// both ends are within `radius` of `centre` (horizontally).
+double maxNormalTurnRate(const surface::SurfaceModel& model, const Vector3d& centre,
+                         double radius) {
+  double rate = 0.0;
+  for (const Eigen::Vector3i& tri : model.mesh.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      const auto a = static_cast<std::size_t>(tri[k]);
+      const auto b = static_cast<std::size_t>(tri[(k + 1) % 3]);
+      const Vector3d& pa = model.mesh.vertices[a];
+      const Vector3d& pb = model.mesh.vertices[b];
+      if ((pa - centre).head<2>().norm() > radius || (pb - centre).head<2>().norm() > radius)
+        continue;
+      rate = std::max(rate, angle(model.orientation_normals[a], model.orientation_normals[b]) /
+                                (pa - pb).norm());
+    }
+  }
+  return rate;
+}
+
+}  // namespace
+
+TEST_CASE(
+    "orientation field: sigma 0 keeps the angle-weighted normals; a negative one is refused") {
+  const auto mesh = geometry::makeSphereCap({0.08, 0.9, 16});
+  const auto model = build(mesh, 0.0, Vector3d(0, 0, 0.08));
+  REQUIRE(model->orientation_normals.size() == model->vertex_normals.size());
+  for (std::size_t i = 0; i < model->vertex_normals.size(); ++i) {
+    CHECK((model->orientation_normals[i] - model->vertex_normals[i]).norm() == 0.0);
+  }
+  surface::SurfaceBuildParams params;
+  params.orientation_smoothing_m = -0.001;
+  const auto refused = surface::buildSurfaceModel(mesh, params);
+  CHECK_FALSE(refused.ok());
+  CHECK(refused.error.find("orientation_smoothing_m") != std::string::npos);
+}
+
+TEST_CASE("orientation field: on a sphere the smoothed normals stay radial") {
+  const auto mesh = geometry::makeSphereCap({0.08, 0.9, 32});
+  const auto model = build(mesh, 0.006, Vector3d(0, 0, 0.08));
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    REQUIRE(model->orientation_normals[i].norm() == Approx(1.0));
+    const Vector3d radial = mesh.vertices[i].normalized();
+    // Away from the rim (where the footprint is cut off) symmetry keeps the average radial.
+    if (std::acos(radial.z()) < 0.5) CHECK(angle(model->orientation_normals[i], radial) < 3e-3);
+  }
+}
+
+TEST_CASE("orientation field: measurement noise on a plane is averaged out") {
+  geometry::PlaneParams plane;
+  plane.size_x = plane.size_y = 0.12;
+  plane.divisions_x = plane.divisions_y = 80;
+  const auto noisy = geometry::addNoise(geometry::makePlane(plane), 0.0002, 7);
+  const auto raw = build(noisy, 0.0, Vector3d::Zero());
+  const auto smooth = build(noisy, 0.006, Vector3d::Zero());
+  double raw_error = 0.0, smooth_error = 0.0;
+  int counted = 0;
+  for (std::size_t i = 0; i < noisy.vertices.size(); ++i) {
+    if (noisy.vertices[i].head<2>().norm() > 0.04) continue;  // away from the border
+    raw_error += angle(raw->orientation_normals[i], Vector3d::UnitZ());
+    smooth_error += angle(smooth->orientation_normals[i], Vector3d::UnitZ());
+    ++counted;
+  }
+  REQUIRE(counted > 1000);
+  INFO("mean normal error: raw " << raw_error / counted << " rad, smoothed "
+                                 << smooth_error / counted);
+  CHECK(smooth_error < 0.1 * raw_error);
+}
+
+TEST_CASE("orientation field: on the dome it turns slower over the folds; d is untouched") {
+  geometry::BrainDomeParams params;
+  params.rings = 60;
+  const geometry::BrainDome dome(params);
+  const Vector3d crown = dome.levelCrown();
+  const auto raw = build(dome.mesh(), 0.0, crown);
+  const auto smooth = build(dome.mesh(), 0.006, crown);
+  const double raw_rate = maxNormalTurnRate(*raw, crown, 0.03);
+  const double smooth_rate = maxNormalTurnRate(*smooth, crown, 0.03);
+  INFO("max turn rate of the normal: raw " << raw_rate << " rad/m, smoothed " << smooth_rate);
+  CHECK(smooth_rate < 0.25 * raw_rate);
+
+  // The signed distance, the closest point and the chart come from the exact mesh either way.
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-0.03, 0.03);
+  surface::QueryScratch raw_scratch, smooth_scratch;
+  for (int i = 0; i < 2000; ++i) {
+    const Vector3d p = crown + Vector3d(u(rng), u(rng), 0.2 * u(rng));
+    surface::SurfacePoint a, b;
+    REQUIRE(surface::closestPoint(*raw, raw_scratch, p, a));
+    REQUIRE(surface::closestPoint(*smooth, smooth_scratch, p, b));
+    CHECK(a.signed_distance == b.signed_distance);
+    CHECK(a.triangle == b.triangle);
+    CHECK((a.s - b.s).norm() == 0.0);
+  }
+}
