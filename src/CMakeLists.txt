@@ -17,7 +17,8 @@ set(IUS_MODULES
     ipc
     sim
     perception
-    apps)
+    apps
+    orchestrator)
 foreach(module ${IUS_MODULES})
   if(IUS_ONLY AND NOT module IN_LIST IUS_ONLY)
     continue()

@@ -11,7 +11,7 @@ ius_add_test(test_bus_lockstep
 if(TARGET ius-sim AND TARGET ius-control)
   ius_add_test(test_multiprocess
     SOURCES test_multiprocess.cpp
-    LIBS ius_can ius_ipc
+    LIBS ius_orchestrator
     LABELS integration multiprocess)
   target_compile_definitions(test_multiprocess PRIVATE IUS_SIM_BIN="$<TARGET_FILE:ius-sim>"
                                                        IUS_CONTROL_BIN="$<TARGET_FILE:ius-control>")

@@ -1,0 +1,33 @@
+#pragma once
+// The scripted run on the dome that the multi-process test and ius-demo share: hold the arm
+// from hold_at_s (simulated), sample the held posture at hold_sample_at_s, then optionally
+// command contact at contact_depth_m (negative: into the tissue) at contact_at_s, and let
+// ius-sim run to the end of its duration.
+#include <limits>
+#include <optional>
+#include <string>
+
+#include "orchestrator/sim_session.hpp"
+
+namespace ius::orchestrator {
+
+struct HoldContactPlan {
+  double hold_at_s = 0.5;
+  double hold_sample_at_s = 2.9;
+  std::optional<double> contact_depth_m;  // nullopt: hold only
+  double contact_at_s = 3.0;
+};
+
+struct HoldContactRun {
+  SessionOutcome outcome;
+  std::string hold_reply;
+  std::string contact_reply;  // empty without contact
+  // max over the joints of |q(hold_sample_at_s) - ius-sim's start posture|; NaN if either is
+  // missing (no state sample, or no sim_q_start figure).
+  double hold_error_rad = std::numeric_limits<double>::quiet_NaN();
+};
+
+// Throws OrchestratorError as SimSession does (a process failing to start or ending early).
+HoldContactRun runHoldThenContact(const SimSessionOptions& options, const HoldContactPlan& plan);
+
+}  // namespace ius::orchestrator

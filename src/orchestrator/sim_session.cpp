@@ -1,0 +1,186 @@
+#include "orchestrator/sim_session.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <thread>
+#include <utility>
+
+#include "drivers/can/shared_clock.hpp"
+#include "orchestrator/command_client.hpp"
+#include "orchestrator/orchestrator_error.hpp"
+
+namespace ius::orchestrator {
+
+namespace {
+
+// ius-sim starts its clock at 1 s: time 0 would read as "never" in the frames' stamps.
+constexpr double kClockStartS = 1.0;
+
+double wallNowS() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+bool hasLine(const std::string& text, const std::string& line) {
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) {
+    if (l == line) return true;
+  }
+  return false;
+}
+
+// The last lines of a process's stderr, for an error message.
+std::string tail(const std::string& text, std::size_t max_chars = 1500) {
+  if (text.empty()) return "(stderr empty)";
+  if (text.size() <= max_chars) return text;
+  return "..." + text.substr(text.size() - max_chars);
+}
+
+std::string label(const ChildProcess& process) {
+  return std::filesystem::path(process.binary()).filename().string() + " ('" + process.binary() +
+         "')";
+}
+
+// Polls `done` until it holds; false after timeout_s. `check` may throw to end early.
+bool waitFor(const std::function<bool()>& done, const std::function<void()>& check,
+             double timeout_s) {
+  const double deadline = wallNowS() + timeout_s;
+  while (!done()) {
+    check();
+    if (wallNowS() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
+}
+
+}  // namespace
+
+SimSession::SimSession(SimSessionOptions options)
+    : scratch_("ius-session"), options_(std::move(options)) {
+  const std::string& token = scratch_.token();
+  clock_name_ = token;
+  bus_prefix_ = token + "_";
+  mesh_shm_ = "/" + token + "-mesh";
+  state_shm_ = "/" + token + "-state";
+  socket_path_ = scratch_.path("control.sock");
+  start_wall_s_ = wallNowS();
+
+  std::vector<std::string> sim_args{options_.sim_binary,
+                                    "--board",
+                                    options_.board_dir,
+                                    "--duration",
+                                    std::to_string(options_.duration_s),
+                                    "--clock",
+                                    clock_name_,
+                                    "--bus-prefix",
+                                    bus_prefix_,
+                                    "--mesh-shm",
+                                    mesh_shm_};
+  sim_args.insert(sim_args.end(), options_.sim_args.begin(), options_.sim_args.end());
+  sim_ = ChildProcess::spawn(sim_args, scratch_.path("sim.out"), scratch_.path("sim.err"));
+  // ius-sim owns the clock and the buses: ius-control may attach only once they exist.
+  if (!waitFor([&] { return hasLine(slurp(scratch_.path("sim.out")), "ready"); },
+               [&] { checkRunning("before it was ready"); }, options_.wait_timeout_s)) {
+    throw OrchestratorError(label(sim_) + " was not ready within " +
+                            std::to_string(options_.wait_timeout_s) +
+                            " s; its stderr: " + tail(slurp(scratch_.path("sim.err"))));
+  }
+  clock_ = std::make_unique<can::SharedClock>(clock_name_);
+
+  std::vector<std::string> control_args{options_.control_binary,
+                                        "--board",
+                                        options_.board_dir,
+                                        "--no-rt",
+                                        "--sim-clock",
+                                        clock_name_,
+                                        "--bus-prefix",
+                                        bus_prefix_,
+                                        "--mesh-shm",
+                                        mesh_shm_,
+                                        "--state-shm",
+                                        state_shm_,
+                                        "--socket",
+                                        socket_path_,
+                                        "--log",
+                                        scratch_.path("rt.log"),
+                                        "--stats",
+                                        scratch_.path("stats.txt")};
+  control_args.insert(control_args.end(), options_.control_args.begin(),
+                      options_.control_args.end());
+  control_ =
+      ChildProcess::spawn(control_args, scratch_.path("control.out"), scratch_.path("control.err"));
+  if (!waitFor([&] { return ::access(socket_path_.c_str(), F_OK) == 0; },
+               [&] { checkRunning("before its command socket was up"); },
+               options_.wait_timeout_s)) {
+    throw OrchestratorError(label(control_) + " did not open its command socket '" + socket_path_ +
+                            "' within " + std::to_string(options_.wait_timeout_s) +
+                            " s; its stderr: " + tail(slurp(scratch_.path("control.err"))));
+  }
+}
+
+SimSession::~SimSession() {
+  // The controller first: without it the simulator only waits for its next cycle.
+  control_.kill();
+  sim_.kill();
+}
+
+void SimSession::checkRunning(const std::string& context) {
+  for (auto [process, err] : {std::pair{&sim_, "sim.err"}, std::pair{&control_, "control.err"}}) {
+    if (process->pid() <= 0) continue;
+    if (const auto code = process->poll()) {
+      throw OrchestratorError(label(*process) + " exited with code " + std::to_string(*code) + " " +
+                              context + "; its stderr: " + tail(slurp(scratch_.path(err))));
+    }
+  }
+}
+
+double SimSession::simTime() const {
+  return static_cast<double>(clock_->nowNs()) * 1e-9 - kClockStartS;
+}
+
+void SimSession::waitUntilSimTime(double t_s) {
+  const std::string context = "before simulated time " + std::to_string(t_s) + " s";
+  if (!waitFor([&] { return simTime() >= t_s; }, [&] { checkRunning(context); },
+               options_.wait_timeout_s)) {
+    throw OrchestratorError("simulated time stayed at " + std::to_string(simTime()) +
+                            " s, short of " + std::to_string(t_s) + " s, for " +
+                            std::to_string(options_.wait_timeout_s) + " s of wall time");
+  }
+}
+
+std::string SimSession::sendCommand(const std::string& line) const {
+  return sendCommandLine(socket_path_, line);
+}
+
+std::optional<ipc::RobotStateSample> SimSession::robotState() const {
+  const ipc::RobotStateReader reader(state_shm_);
+  return reader.latest();
+}
+
+SessionOutcome SimSession::finish(double timeout_s) {
+  SessionOutcome outcome;
+  const auto sim_exit = sim_.wait(timeout_s);
+  if (!sim_exit) sim_.kill();
+  outcome.sim_exit = sim_exit.value_or(-1);
+  outcome.control_exit = control_.stop(30.0);
+  outcome.wall_s = wallNowS() - start_wall_s_;
+  outcome.sim = Figures::parse(slurp(scratch_.path("sim.out")), "ius-sim stdout");
+  outcome.control_stdout = slurp(scratch_.path("control.out"));
+  outcome.control = Figures::parse(outcome.control_stdout, "ius-control stdout");
+  outcome.sim_stderr = slurp(scratch_.path("sim.err"));
+  outcome.control_stderr = slurp(scratch_.path("control.err"));
+  return outcome;
+}
+
+}  // namespace ius::orchestrator

@@ -1,0 +1,84 @@
+#pragma once
+// One run of the simulated system as real processes: ius-sim (plant, drive and F/T emulators,
+// owner of the simulated clock) and ius-control (lockstep on that clock) for one board, over
+// virtual CAN buses in shared memory. Every name the two share (clock, bus prefix, mesh and
+// state channels, command socket) is unique to the session, so sessions can run side by side.
+// The constructor returns once both are ready; destruction kills what still runs and removes
+// the session's temporary directory and shared memory.
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ipc/robot_state_channel.hpp"
+#include "orchestrator/figures.hpp"
+#include "orchestrator/process.hpp"
+#include "orchestrator/scratch_space.hpp"
+
+namespace ius::can {
+class SharedClock;
+}
+
+namespace ius::orchestrator {
+
+struct SimSessionOptions {
+  std::string sim_binary;      // path of ius-sim
+  std::string control_binary;  // path of ius-control
+  std::string board_dir;
+  double duration_s = 10.0;               // simulated seconds ius-sim runs before it ends
+  std::vector<std::string> sim_args;      // appended to ius-sim's arguments
+  std::vector<std::string> control_args;  // appended to ius-control's arguments
+  double wait_timeout_s = 120.0;          // wall seconds for each start-up step and each wait
+};
+
+struct SessionOutcome {
+  int sim_exit = -1;      // exit code; 128 + signal; -1 if it had to be killed
+  int control_exit = -1;  // likewise (ius-control is stopped with SIGTERM once ius-sim ends)
+  Figures sim;            // figures printed on stdout
+  Figures control;
+  std::string sim_stderr, control_stderr, control_stdout;
+  double wall_s = 0.0;  // wall time from the session's start to both processes' end
+};
+
+class SimSession {
+ public:
+  // Starts ius-sim, waits for its "ready", starts ius-control, waits for its command socket.
+  // Throws OrchestratorError naming the binary (and its stderr) if one fails to start, exits
+  // early or is not ready within wait_timeout_s.
+  explicit SimSession(SimSessionOptions options);
+  ~SimSession();
+  SimSession(const SimSession&) = delete;
+  SimSession& operator=(const SimSession&) = delete;
+
+  // Simulated seconds since ius-sim's start.
+  double simTime() const;
+  // Returns once simTime() >= t_s. Throws if a process ends first or it takes longer than
+  // wait_timeout_s of wall time.
+  void waitUntilSimTime(double t_s);
+  // One line to ius-control's command socket; its reply line.
+  std::string sendCommand(const std::string& line) const;
+  // The newest sample of ius-control's robot-state channel (nullopt if none yet).
+  std::optional<ipc::RobotStateSample> robotState() const;
+
+  // Waits up to timeout_s for ius-sim to end (after its duration), stops ius-control, and
+  // collects both exit codes, figures and outputs. Call once.
+  SessionOutcome finish(double timeout_s = 300.0);
+
+  const std::string& clockName() const { return clock_name_; }
+  const std::string& socketPath() const { return socket_path_; }
+  const std::string& dir() const { return scratch_.dir(); }
+
+ private:
+  // Throws naming the binary, its exit code and its stderr if either process has ended.
+  void checkRunning(const std::string& context);
+
+  ScratchSpace scratch_;  // first member: removed last, after the processes are gone
+  SimSessionOptions options_;
+  std::string clock_name_, bus_prefix_, mesh_shm_, state_shm_, socket_path_;
+  double start_wall_s_ = 0.0;
+  std::unique_ptr<can::SharedClock> clock_;
+  ChildProcess sim_;
+  ChildProcess control_;
+};
+
+}  // namespace ius::orchestrator
