@@ -3,13 +3,19 @@
 // close the loop over the MuJoCo plant with Winkler tissue, in lockstep at the board's rate:
 // contact by ramping d_d, hold, then a short raster at 10 mm/s, on the plane and on the
 // brain-like dome. It prints the figures the control-core issue asks for.
+// Then the same system as deployed: ius-sim and ius-control as separate processes over the
+// virtual CAN buses, lockstep on the simulated clock; hold, then contact on the dome.
+//   ius-demo [--board DIR] [--bin-dir DIR]   (--bin-dir: where ius-sim and ius-control are;
+//                                             default: where this build put them)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <string>
 #include <exception>
+#include <filesystem>
+#include <string>
 
+#include "orchestrator/hold_contact_run.hpp"
 #include "sim/procedure/closed_loop_rig.hpp"
 
 namespace {
@@ -83,12 +89,92 @@ Figures contactAndScan(Phantom phantom, const std::string& board_dir) {
   return figures;
 }
 
+// Hold from 0.5 s, contact 4 mm into the dome at 3 s, 10 simulated seconds in all. Returns
+// false if a process failed (non-zero exit); a process that cannot start throws.
+bool overTheBuses(const std::string& board_dir, const std::string& sim_bin,
+                  const std::string& control_bin) {
+  constexpr double kDurationS = 10.0;
+  std::printf("\nover the virtual CAN buses: ius-sim + ius-control as processes\n");
+  std::printf("  lockstep on the simulated clock; hold at 0.5 s, contact -4 mm at 3 s, %.0f s\n",
+              kDurationS);
+  std::printf("  %s\n  %s\n\n", sim_bin.c_str(), control_bin.c_str());
+  std::fflush(stdout);
+  ius::orchestrator::SimSessionOptions options;
+  options.sim_binary = sim_bin;
+  options.control_binary = control_bin;
+  options.board_dir = board_dir;
+  options.duration_s = kDurationS;
+  ius::orchestrator::HoldContactPlan plan;
+  plan.contact_depth_m = -0.004;
+  const auto run = ius::orchestrator::runHoldThenContact(options, plan);
+  const auto& sim = run.outcome.sim;
+  const auto& control = run.outcome.control;
+
+  const double force = control.number("contact_force_n");
+  const double overruns = control.number("overruns");
+  const double safety = control.number("safety_events");
+  std::printf("  %-34s %12.2e rad\n", "hold error (max joint, at 2.9 s)", run.hold_error_rad);
+  std::printf("  %-34s %12.3f N\n", "contact force (ius-control)", force);
+  std::printf("  %-34s %12.3f N\n", "contact force (simulator, true)",
+              sim.number("sim_contact_force_n"));
+  std::printf("  %-34s %12.0f\n", "control overruns", overruns);
+  std::printf("  %-34s %12.1f us\n", "step time max", control.number("step_time_max_us"));
+  std::printf("  %-34s %12.0f (%s)\n", "safety events", safety,
+              control.text("safety_state").c_str());
+  std::printf("  %-34s %12.3f s\n", "simulated time", sim.number("sim_time_s"));
+  std::printf("  %-34s %12.3f s (%.3f s with start-up)\n", "wall time", sim.number("sim_wall_s"),
+              run.outcome.wall_s);
+  std::printf("  %-34s %12d / %d\n", "exit codes (ius-sim / ius-control)", run.outcome.sim_exit,
+              run.outcome.control_exit);
+  const bool replies_ok =
+      run.hold_reply.rfind("ok", 0) == 0 && run.contact_reply.rfind("ok", 0) == 0;
+  const bool in_bounds = overruns == 0 && safety == 0 && force > 0.3 && replies_ok;
+  std::printf("\nmulti-process run %s (0 overruns, 0 safety events, force > 0.3 N)\n",
+              in_bounds ? "within the bounds" : "OUT of bounds");
+  if (overruns > 0) {
+    std::printf(
+        "  (an overrun is a control step longer than the period in wall time; ius-control\n"
+        "   runs with --no-rt here, so other load on the machine shows up in it)\n");
+  }
+  if (!replies_ok) {
+    std::printf("  commands: hold -> '%s', contact -> '%s'\n", run.hold_reply.c_str(),
+                run.contact_reply.c_str());
+  }
+  const bool exited_ok = run.outcome.sim_exit == 0 && run.outcome.control_exit == 0;
+  if (!exited_ok) {
+    std::fprintf(stderr,
+                 "ius-demo: a process failed; ius-sim stderr:\n%s\nius-control stderr:\n%s\n",
+                 run.outcome.sim_stderr.c_str(), run.outcome.control_stderr.c_str());
+  }
+  return exited_ok;
+}
+
+// The build tree's binary, or (installed demo) the one beside this executable.
+std::string beside(const std::string& built, const char* name) {
+  std::error_code error;
+  if (std::filesystem::exists(built, error)) return built;
+  const auto self = std::filesystem::read_symlink("/proc/self/exe", error);
+  return error ? built : (self.parent_path() / name).string();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string board_dir = "boards/sim";
-  for (int i = 1; i + 1 < argc; ++i) {
-    if (std::strcmp(argv[i], "--board") == 0) board_dir = argv[i + 1];
+  std::string sim_bin = beside(IUS_DEMO_SIM_BIN, "ius-sim");
+  std::string control_bin = beside(IUS_DEMO_CONTROL_BIN, "ius-control");
+  for (int i = 1; i < argc; ++i) {
+    const bool has_value = i + 1 < argc;
+    if (std::strcmp(argv[i], "--board") == 0 && has_value) {
+      board_dir = argv[++i];
+    } else if (std::strcmp(argv[i], "--bin-dir") == 0 && has_value) {
+      const std::string dir = argv[++i];
+      sim_bin = dir + "/ius-sim";
+      control_bin = dir + "/ius-control";
+    } else {
+      std::fprintf(stderr, "usage: %s [--board DIR] [--bin-dir DIR]\n", argv[0]);
+      return 2;
+    }
   }
   try {
     std::printf("ius-demo: board 'sim', MuJoCo plant + Winkler tissue, 1 kHz lockstep\n");
@@ -108,7 +194,7 @@ int main(int argc, char** argv) {
     }
     std::printf("\n'safety' counts cycles in which the monitor overrode the controller.\n");
     std::printf("plane scan %s\n", plane_ok ? "within the issue's bounds" : "OUT of bounds");
-    return 0;
+    return overTheBuses(board_dir, sim_bin, control_bin) ? 0 : 1;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "ius-demo: %s\n", error.what());
     return 1;
