@@ -7,6 +7,7 @@ ius_add_test(controller_tests
   SOURCES
     surface_coordinates_test.cpp
     impedance_damping_test.cpp
+    task_impedance_test.cpp
     controller_test.cpp
     setpoint_generator_test.cpp
   LIBS ius_controller ius_controller_test_surfaces ius_model ius_board)

@@ -2,6 +2,7 @@ ius_add_library(ius_controller
   SOURCES
     controller.cpp
     surface_coordinates.cpp
+    task_impedance.cpp
     task_inertia.cpp
     torque_limits.cpp
     jerk_limited_profile.cpp

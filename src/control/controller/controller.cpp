@@ -186,11 +186,18 @@ StepStatus controllerStep(const ControllerModel& model, ControllerData& data,
       const TaskJacobian& j = model.orientation_jacobian == board::OrientationJacobian::kExact
                                   ? data.coordinates.jacobian
                                   : data.coordinates.jacobian_decoupled;
-      output.singular_directions = data.task_inertia_solver.compute(
-          j, data.mass_inverse, model.mobility_floor, data.task_inertia);
-      if (!data.task_damping_solver.compute(data.task_stiffness, data.task_inertia,
-                                            model.surface_damping_ratio, data.task_damping)) {
-        data.task_damping.setZero();
+      if (model.surface_stiffness.minCoeff() > 0.0) {
+        output.singular_directions = data.task_impedance_solver.compute(
+            j, data.mass_inverse, model.surface_stiffness, model.surface_damping_ratio,
+            model.mobility_floor, data.task_inertia, data.task_damping);
+      } else {
+        // A direction without stiffness has no modal frequency: two solvers instead of one.
+        output.singular_directions = data.task_inertia_solver.compute(
+            j, data.mass_inverse, model.mobility_floor, data.task_inertia);
+        if (!data.task_damping_solver.compute(data.task_stiffness, data.task_inertia,
+                                              model.surface_damping_ratio, data.task_damping)) {
+          data.task_damping.setZero();
+        }
       }
       data.rho_dot.noalias() = data.coordinates.jacobian * input.qdot;
       Vector6 error;

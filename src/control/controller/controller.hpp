@@ -14,6 +14,7 @@
 #include "control/controller/controller_types.hpp"
 #include "control/controller/impedance_damping.hpp"
 #include "control/controller/surface_coordinates.hpp"
+#include "control/controller/task_impedance.hpp"
 #include "control/controller/task_inertia.hpp"
 #include "control/model/model.hpp"
 #include "control/surface/surface_point.hpp"
@@ -53,7 +54,9 @@ struct ControllerModel {
   board::FrictionCompensation friction_compensation;
   JointVector torque_max = JointVector::Zero();
   double torque_rate_max_nm_per_s = 1000.0;
-  // Floor on the eigenvalues of J_rho M^-1 J_rho^T (caps Lambda_rho at 1/floor near singularities).
+  // Near singularities: with every surface stiffness > 0, the squared modal frequencies (the
+  // eigenvalues of K^1/2 J M^-1 J^T K^1/2) are floored at mobility_floor * min(K); otherwise the
+  // eigenvalues of J M^-1 J^T at mobility_floor. Either way Lambda_rho and D stay bounded.
   double mobility_floor = 1.0e-3;
   // Which J maps the task force to torques (and defines Lambda_rho and the null space).
   //  kExact: the exact J_rho. R_d depends on where the probe is, so the orientation potential
@@ -145,6 +148,7 @@ struct ControllerData {
   JointVector tau_previous = JointVector::Zero();
   bool has_previous = false;
 
+  TaskImpedance task_impedance_solver;  // Lambda and D together (all surface stiffnesses > 0)
   TaskInertia task_inertia_solver;
   DoubleDiagonalisation<kTaskDim> task_damping_solver;
   DoubleDiagonalisation<kDof> joint_damping_solver;

@@ -1,0 +1,93 @@
+#include "control/controller/task_impedance.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ius::controller {
+
+bool TaskImpedance::jacobiFromWarmStart(const Matrix6& b) {
+  rotated_.noalias() = vectors_.transpose() * b * vectors_;
+  const double scale = rotated_.norm();
+  if (!(scale > 0.0) || !std::isfinite(scale)) return false;
+  const double tolerance = 1e-15 * scale;
+  Matrix6 v = vectors_;
+  for (int sweep = 0; sweep <= kMaxSweeps; ++sweep) {
+    double off = 0.0;
+    for (int p = 0; p < kTaskDim; ++p) {
+      for (int q = p + 1; q < kTaskDim; ++q) off += rotated_(p, q) * rotated_(p, q);
+    }
+    if (std::sqrt(off) <= tolerance) {
+      vectors_ = v;
+      values_ = rotated_.diagonal();
+      last_sweeps_ = sweep;
+      return true;
+    }
+    if (sweep == kMaxSweeps) break;
+    for (int p = 0; p < kTaskDim - 1; ++p) {
+      for (int q = p + 1; q < kTaskDim; ++q) {
+        const double apq = rotated_(p, q);
+        if (std::abs(apq) <= 1e-300) continue;
+        // The rotation in the (p, q) plane that zeroes a_pq (Numerical Recipes' convention).
+        const double theta = (rotated_(q, q) - rotated_(p, p)) / (2.0 * apq);
+        const double t =
+            (theta >= 0.0 ? 1.0 : -1.0) / (std::abs(theta) + std::sqrt(theta * theta + 1.0));
+        const double c = 1.0 / std::sqrt(t * t + 1.0);
+        const double s = t * c;
+        for (int k = 0; k < kTaskDim; ++k) {
+          const double a = rotated_(k, p), bq = rotated_(k, q);
+          rotated_(k, p) = c * a - s * bq;
+          rotated_(k, q) = s * a + c * bq;
+        }
+        for (int k = 0; k < kTaskDim; ++k) {
+          const double a = rotated_(p, k), bq = rotated_(q, k);
+          rotated_(p, k) = c * a - s * bq;
+          rotated_(q, k) = s * a + c * bq;
+        }
+        for (int k = 0; k < kTaskDim; ++k) {
+          const double a = v(k, p), bq = v(k, q);
+          v(k, p) = c * a - s * bq;
+          v(k, q) = s * a + c * bq;
+        }
+      }
+    }
+  }
+  return false;
+}
+
+int TaskImpedance::compute(const TaskJacobian& jacobian, const JointMatrix& mass_inverse,
+                           const Vector6& stiffness, double damping_ratio, double mobility_floor,
+                           Matrix6& inertia, Matrix6& damping) {
+  minv_jt_.noalias() = mass_inverse * jacobian.transpose();
+  mobility_.noalias() = jacobian * minv_jt_;
+  const Vector6 k_sqrt = stiffness.cwiseSqrt();
+  b_ = k_sqrt.asDiagonal() * mobility_ * k_sqrt.asDiagonal();
+
+  last_cold_ = !(warm_ && jacobiFromWarmStart(b_));
+  if (last_cold_) {
+    solver_.compute(b_, Eigen::ComputeEigenvectors);
+    vectors_ = solver_.eigenvectors();
+    values_ = solver_.eigenvalues();
+    last_sweeps_ = 0;
+  }
+  warm_ = values_.allFinite() && vectors_.allFinite();
+
+  const double floor = mobility_floor * stiffness.minCoeff();
+  int floored = 0;
+  Vector6 inverse_square = Vector6::Zero();
+  Vector6 inverse = Vector6::Zero();
+  for (int i = 0; i < kTaskDim; ++i) {
+    const double value = values_(i);
+    if (!(value >= floor)) ++floored;  // also catches NaN
+    const double w2 = value >= floor ? value : floor;
+    inverse_square(i) = 1.0 / w2;
+    inverse(i) = 1.0 / std::sqrt(w2);
+  }
+  // K^1/2 U: both results are K^1/2 U diag(.) U^T K^1/2.
+  scaled_.noalias() = k_sqrt.asDiagonal() * vectors_;
+  inertia.noalias() = scaled_ * inverse_square.asDiagonal() * scaled_.transpose();
+  damping.noalias() =
+      (2.0 * damping_ratio) * (scaled_ * inverse.asDiagonal() * scaled_.transpose());
+  return floored;
+}
+
+}  // namespace ius::controller

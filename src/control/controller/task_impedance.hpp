@@ -1,0 +1,54 @@
+#pragma once
+// Lambda_rho and the double-diagonalisation damping D_rho from one symmetric 6x6 eigenproblem,
+// tracked from cycle to cycle.
+//
+// With a diagonal K > 0 and the mobility A = J M^-1 J^T, let B = K^1/2 A K^1/2 = U W^2 U^T (W^2:
+// the squared modal natural frequencies). Then
+//   Lambda = A^-1           = K^1/2 U W^-2 U^T K^1/2,
+//   D = 2 xi (Lambda # K)   = 2 xi K^1/2 U W^-1 U^T K^1/2,
+// which is exactly the D of double diagonalisation (DoubleDiagonalisation<6> of K and Lambda:
+// the geometric mean Lambda # K is what Q diag(sqrt(k0)) Q^T evaluates to), at the cost of one
+// eigenproblem instead of two plus a Cholesky factor. B changes little between 1 kHz cycles, so
+// the eigenvectors of the last cycle nearly diagonalise it: a cyclic Jacobi sweep or two from
+// them converges to machine precision, and only when it does not (a jump, the first cycle) is
+// Eigen's full solver run. Near a singularity the modes whose W^2 falls below
+// mobility_floor * min(K) are raised to it, so Lambda and D stay bounded.
+// Fixed-size, no allocation.
+#include <Eigen/Eigenvalues>
+
+#include "control/controller/controller_types.hpp"
+
+namespace ius::controller {
+
+class TaskImpedance {
+ public:
+  // stiffness: the diagonal of K, every entry > 0 (the caller falls back to the two-solver path
+  // otherwise). Returns the number of modes raised to the floor.
+  int compute(const TaskJacobian& jacobian, const JointMatrix& mass_inverse,
+              const Vector6& stiffness, double damping_ratio, double mobility_floor,
+              Matrix6& inertia, Matrix6& damping);
+
+  // How the last compute solved the eigenproblem.
+  int lastSweeps() const { return last_sweeps_; }  // Jacobi sweeps from the warm start
+  bool lastWasCold() const { return last_cold_; }  // the full solver ran
+  void forgetWarmStart() { warm_ = false; }
+
+  static constexpr int kMaxSweeps = 4;
+
+ private:
+  bool jacobiFromWarmStart(const Matrix6& b);
+
+  Eigen::SelfAdjointEigenSolver<Matrix6> solver_{kTaskDim};
+  TaskJacobianTranspose minv_jt_ = TaskJacobianTranspose::Zero();
+  Matrix6 mobility_ = Matrix6::Zero();
+  Matrix6 b_ = Matrix6::Zero();
+  Matrix6 rotated_ = Matrix6::Zero();
+  Matrix6 vectors_ = Matrix6::Identity();  // U, the tracked eigenvectors
+  Vector6 values_ = Vector6::Zero();       // W^2
+  Matrix6 scaled_ = Matrix6::Zero();
+  bool warm_ = false;
+  int last_sweeps_ = 0;
+  bool last_cold_ = true;
+};
+
+}  // namespace ius::controller
