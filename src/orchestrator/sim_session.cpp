@@ -101,7 +101,6 @@ SimSession::SimSession(SimSessionOptions options)
   std::vector<std::string> control_args{options_.control_binary,
                                         "--board",
                                         options_.board_dir,
-                                        "--no-rt",
                                         "--sim-clock",
                                         clock_name_,
                                         "--bus-prefix",
@@ -116,6 +115,7 @@ SimSession::SimSession(SimSessionOptions options)
                                         scratch_.path("rt.log"),
                                         "--stats",
                                         scratch_.path("stats.txt")};
+  if (!options_.control_realtime) control_args.push_back("--no-rt");
   control_args.insert(control_args.end(), options_.control_args.begin(),
                       options_.control_args.end());
   control_ =

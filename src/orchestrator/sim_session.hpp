@@ -29,6 +29,9 @@ struct SimSessionOptions {
   std::vector<std::string> sim_args;      // appended to ius-sim's arguments
   std::vector<std::string> control_args;  // appended to ius-control's arguments
   double wait_timeout_s = 120.0;          // wall seconds for each start-up step and each wait
+  // Run ius-control's RT thread as the board says (SCHED_FIFO, CPU, mlockall); false passes
+  // --no-rt (an ordinary thread: tests on a shared machine).
+  bool control_realtime = false;
 };
 
 struct SessionOutcome {

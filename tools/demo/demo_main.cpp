@@ -7,6 +7,8 @@
 // virtual CAN buses, lockstep on the simulated clock; hold, then contact on the dome.
 //   ius-demo [--board DIR] [--bin-dir DIR]   (--bin-dir: where ius-sim and ius-control are;
 //                                             default: where this build put them)
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -104,6 +106,9 @@ bool overTheBuses(const std::string& board_dir, const std::string& sim_bin,
   options.control_binary = control_bin;
   options.board_dir = board_dir;
   options.duration_s = kDurationS;
+  // As root (the RT box, or make demo here) the RT thread runs as the board says: SCHED_FIFO
+  // on its CPU with mlockall. Otherwise it runs as an ordinary thread.
+  options.control_realtime = ::geteuid() == 0;
   ius::orchestrator::HoldContactPlan plan;
   plan.contact_depth_m = -0.004;
   const auto run = ius::orchestrator::runHoldThenContact(options, plan);
