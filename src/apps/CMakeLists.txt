@@ -3,7 +3,7 @@
 # setpoints, surface) and its robot I/O over CAN, as a library the integration tests link too.
 ius_add_library(ius_control_app
   SOURCES control/control_loop.cpp control/mesh_ingest.cpp control/control_core.cpp
-          control/can_robot_io.cpp control/shared_clock_trigger.cpp
+          control/can_robot_io.cpp control/shared_clock_trigger.cpp control/mesh_distance.cpp
   PUBLIC_LIBS ius_runtime ius_ipc ius_board ius_geometry ius_controller ius_safety ius_surface
               ius_model ius_canopen ius_ft ius_can)
 add_executable(ius-control control/main.cpp)

@@ -19,6 +19,7 @@
 #include "apps/control/can_robot_io.hpp"
 #include "apps/control/control_core.hpp"
 #include "apps/control/control_loop.hpp"
+#include "apps/control/mesh_distance.hpp"
 #include "apps/control/mesh_ingest.hpp"
 #include "apps/control/shared_clock_trigger.hpp"
 #include "board/board.hpp"
@@ -191,8 +192,14 @@ int run(const Options& options, const ius::board::Board& board) {
 
   MeshIngestHooks hooks;
   hooks.in_contact = [&loop] { return loop.status().in_contact.load(); };
-  hooks.distance_to = [](const geometry::TriangleMesh&) -> std::optional<double> {
-    return std::nullopt;  // the probe point is not exported yet: the policy decides on contact
+  // Where the probe is now: the RT loop's own robot-state channel.
+  const ipc::RobotStateReader state_reader(state_shm);
+  hooks.distance_to = [&state_reader](const geometry::TriangleMesh& mesh) -> std::optional<double> {
+    const std::optional<ipc::RobotStateSample> state = state_reader.latest();
+    if (!state) return std::nullopt;
+    const Eigen::Vector3d tcp(state->tcp_position[0], state->tcp_position[1],
+                              state->tcp_position[2]);
+    return signedDistanceToMesh(mesh, tcp);
   };
   hooks.swap_in = [&surface_slot, &board](std::shared_ptr<const geometry::TriangleMesh> mesh) {
     // The chart origin: the mesh's highest vertex (the top of the phantom).

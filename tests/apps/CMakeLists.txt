@@ -1,0 +1,1 @@
+ius_add_test(test_mesh_distance SOURCES test_mesh_distance.cpp LIBS ius_control_app ius_surface ius_geometry)
