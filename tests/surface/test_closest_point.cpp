@@ -191,6 +191,41 @@ TEST_CASE("BVH query equals brute force within 1e-9 m on 100,000 queries") {
   CHECK(queries >= 100000);
 }
 
+TEST_CASE("frontier reuse along a coherent path equals brute force within 1e-9 m") {
+  // The RT loop moves p by micrometres per cycle; the query then re-examines only the frontier
+  // entries whose Lipschitz-decayed bound fell below the best distance. A random walk with
+  // steps from 0.1 um to 0.3 mm at heights from 2 cm above to 5 mm below the surface, with an
+  // occasional jump, over the noisy dome with holes (boundary edges and vertices).
+  geometry::HoleParams holes;
+  holes.radius = 0.01;
+  const auto model =
+      build(geometry::punchHoles(geometry::addNoise(testDome(16), 0.0003, 5), holes));
+  const BruteForceMesh brute(model->mesh);
+  std::mt19937_64 rng(77);
+  surface::QueryScratch scratch;
+  surface::SurfacePoint out;
+  Vector3d p(0.0, 0.0, 0.08);
+  const int queries = 20000;
+  for (int i = 0; i < queries; ++i) {
+    if (i % 2000 == 0) {
+      p = queryPoint(*model, rng, i / 2000);  // a jump
+    } else {
+      p += randomUnit(rng) * std::pow(10.0, uniform(rng, -7, -3.5));
+      if (i % 500 == 0) p.z() += uniform(rng, -0.005, 0.005);
+    }
+    REQUIRE(surface::closestPoint(*model, scratch, p, out));
+    const BruteForce reference = brute.closest(p, out.triangle);
+    const double distance = (p - out.point).norm();
+    INFO("query " << i << " p " << p.transpose());
+    REQUIRE(std::abs(distance - reference.distance) <= 1e-9);
+    if ((out.point - reference.point).norm() > 1e-9) {
+      REQUIRE(std::abs(distance - reference.distance) <= 1e-12);
+    }
+  }
+  // The frontier was reused: most queries did not search afresh.
+  CHECK(scratch.frontier_rebuilds < queries / 4);
+}
+
 TEST_CASE("warm start from another model is ignored") {
   const auto a = build(testDome(10));
   const auto b = build(geometry::makePlane());
@@ -319,8 +354,9 @@ TEST_CASE("derivatives with respect to p match finite differences on faces, edge
   CHECK(checked[2] > 30);
 }
 
-TEST_CASE("derivatives stay continuous where the closest point moves between faces, edges and "
-          "vertices") {
+TEST_CASE(
+    "derivatives stay continuous where the closest point moves between faces, edges and "
+    "vertices") {
   // A probe path over the folded dome at 10 um steps, above and inside the surface. Where the
   // closest point leaves a face for an edge or vertex, the exact derivative of the closest-point
   // map loses its across-feature part (ds/dp drops from ~rank 2 to rank 1 or 0); the blended

@@ -95,39 +95,63 @@ namespace {
 
 // Depth-first search of one subtree, nearer child first, pruned by the best distance so far.
 // Holds the query state by value so the compiler keeps it in registers (no aliasing with the
-// stack writes).
+// stack writes). Everything it prunes or tests without improving goes to the frontier `out`
+// (see QueryScratch), with its lower bound as key = bound + travel.
 struct Search {
   const BvhBox* boxes;
-  const SurfaceModel& model;
+  const SurfaceModel* model;
   QueryScratch::Entry* stack;
+  QueryScratch::FrontierEntry* out;
   Vec3 p;
   double best;
   int best_triangle;
   TriangleClosestPoint best_hit;
+  double travel = 0.0;
+  int out_size = 0;
+  bool overflow = false;
   int nodes_visited = 0;
   int triangles_tested = 0;
 
+  void record(int node, double bound_squared) noexcept {
+    if (out_size == QueryScratch::kFrontierCapacity) {
+      overflow = true;
+      return;
+    }
+    out[out_size++] = {node, std::sqrt(bound_squared) + travel};
+  }
+
   void subtree(int root, double root_bound) noexcept {
-    if (root_bound >= best) return;
+    if (root_bound >= best) {
+      record(root, root_bound);
+      return;
+    }
     int top = 0;
     stack[0] = {root, root_bound};
     ++top;
     while (top > 0) {
       const QueryScratch::Entry entry = stack[--top];
-      if (entry.bound_squared >= best) continue;
+      if (entry.bound_squared >= best) {
+        record(entry.node, entry.bound_squared);
+        continue;
+      }
       const BvhBox& node = boxes[entry.node];
       ++nodes_visited;
       if (node.triangle >= 0) {
         const int t = node.triangle;
         if (t == best_triangle) continue;
         const TriangleClosestPoint hit = closestPointOnTriangle(
-            p, corner(model, t, 0), corner(model, t, 1), corner(model, t, 2));
+            p, corner(*model, t, 0), corner(*model, t, 1), corner(*model, t, 2));
         ++triangles_tested;
         const double distance_squared = (p - hit.point).squaredNorm();
         if (distance_squared < best) {
+          if (best_triangle >= 0) {
+            record(model->triangle_leaf[static_cast<std::size_t>(best_triangle)], best);
+          }
           best = distance_squared;
           best_triangle = t;
           best_hit = hit;
+        } else {
+          record(entry.node, distance_squared);
         }
         continue;
       }
@@ -142,11 +166,83 @@ struct Search {
       const int far_node = left_first ? right : left;
       const double near_bound = left_first ? left_bound : right_bound;
       const double far_bound = left_first ? right_bound : left_bound;
-      if (far_bound < best) stack[top++] = {far_node, far_bound};
-      if (near_bound < best) stack[top++] = {near_node, near_bound};
+      if (far_bound < best) {
+        stack[top++] = {far_node, far_bound};
+      } else {
+        record(far_node, far_bound);
+      }
+      if (near_bound < best) {
+        stack[top++] = {near_node, near_bound};
+      } else {
+        record(near_node, near_bound);
+      }
     }
   }
 };
+
+// Fresh search into scratch.frontier: bottom-up from the warm-start leaf if there is one
+// (every other triangle lies in exactly one sibling subtree of the leaf's ancestors, so
+// searching those, innermost first, each pruned by its box, is exact and skips re-deriving the
+// path the previous query already found), else from the root.
+void freshSearch(const SurfaceModel& model, QueryScratch& scratch, Search& search) {
+  const BvhBox* boxes = search.boxes;
+  search.out = scratch.frontiers[static_cast<std::size_t>(scratch.frontier_current)].data();
+  search.out_size = 0;
+  search.overflow = false;
+  search.travel = 0.0;
+  if (search.best_triangle >= 0) {
+    int node = model.triangle_leaf[static_cast<std::size_t>(search.best_triangle)];
+    while (node > 0) {
+      const int parent = model.bvh_parent[static_cast<std::size_t>(node)];
+      const int first = boxes[parent].first_child;
+      const int sibling = node == first ? first + 1 : first;
+      search.subtree(sibling, boundSquared(boxes[sibling], search.p));
+      node = parent;
+    }
+  } else {
+    search.subtree(0, boundSquared(boxes[0], search.p));
+  }
+  scratch.travel = 0.0;
+  scratch.frontier_size = search.overflow ? -1 : search.out_size;
+  ++scratch.frontier_rebuilds;
+}
+
+// Incremental search from the previous query's frontier, p having moved by `step`: entries
+// whose bound still exceeds the best distance stay; the others are searched again. Returns
+// false (frontier unusable) if the new frontier overflowed.
+bool frontierSearch(QueryScratch& scratch, Search& search, double step) {
+  const double travel = scratch.travel + step;
+  search.travel = travel;
+  const int next = 1 - scratch.frontier_current;
+  search.out = scratch.frontiers[static_cast<std::size_t>(next)].data();
+  search.out_size = 0;
+  search.overflow = false;
+  // Slack for rounding in the bounds and the travel sum, far below the 1e-9 m contract.
+  constexpr double kSlack = 1e-13;
+  double best = search.best;
+  double threshold = std::sqrt(best) + travel + kSlack;
+  const int size = scratch.frontier_size;
+  const QueryScratch::FrontierEntry* entries =
+      scratch.frontiers[static_cast<std::size_t>(scratch.frontier_current)].data();
+  for (int i = 0; i < size; ++i) {
+    const QueryScratch::FrontierEntry entry = entries[i];
+    if (entry.key >= threshold) {
+      if (search.out_size == QueryScratch::kFrontierCapacity) return false;
+      search.out[search.out_size++] = entry;
+      continue;
+    }
+    search.subtree(entry.node, boundSquared(search.boxes[entry.node], search.p));
+    if (search.overflow) return false;
+    if (search.best != best) {
+      best = search.best;
+      threshold = std::sqrt(best) + travel + kSlack;
+    }
+  }
+  scratch.frontier_current = next;
+  scratch.frontier_size = search.out_size;
+  scratch.travel = travel;
+  return true;
+}
 
 }  // namespace
 
@@ -161,31 +257,30 @@ bool closestPoint(const SurfaceModel& model, QueryScratch& scratch, const Vec3& 
   double best = std::numeric_limits<double>::infinity();
   int best_triangle = -1;
   TriangleClosestPoint best_hit{};
-  if (scratch.model_id == model.id && scratch.last_triangle >= 0) {
+  const bool warm = scratch.model_id == model.id && scratch.last_triangle >= 0;
+  if (warm) {
     best_triangle = scratch.last_triangle;
     best_hit =
         closestPointOnTriangle(p, corner(model, best_triangle, 0), corner(model, best_triangle, 1),
                                corner(model, best_triangle, 2));
     best = (p - best_hit.point).squaredNorm();
     ++scratch.triangles_tested;
+  } else {
+    scratch.frontier_size = -1;
   }
 
-  Search search{boxes, model, scratch.stack.data(), p, best, best_triangle, best_hit};
-  if (best_triangle >= 0) {
-    // Bottom-up from the warm-start leaf: every other triangle lies in exactly one sibling
-    // subtree of the leaf's ancestors, so searching those (innermost first, each pruned by its
-    // box) is exact and skips re-deriving the path the previous query already found.
-    int node = model.triangle_leaf[static_cast<std::size_t>(best_triangle)];
-    while (node > 0) {
-      const int parent = model.bvh_parent[static_cast<std::size_t>(node)];
-      const int first = boxes[parent].first_child;
-      const int sibling = node == first ? first + 1 : first;
-      search.subtree(sibling, boundSquared(boxes[sibling], p));
-      node = parent;
-    }
-  } else {
-    search.subtree(0, boundSquared(boxes[0], p));
+  Search search{boxes, &model, scratch.stack.data(), nullptr, p, best, best_triangle, best_hit};
+  const double step = (p - scratch.last_point).norm();
+  const bool incremental =
+      warm && scratch.frontier_size >= 0 &&
+      scratch.frontier_size <= QueryScratch::kFrontierRebuildSize &&
+      scratch.travel + step <= QueryScratch::kFrontierTravelEdges * model.mean_edge_length;
+  if (!incremental || !frontierSearch(scratch, search, step)) {
+    // Restart from the warm-start triangle alone (the frontier search may have moved on).
+    search = Search{boxes, &model, scratch.stack.data(), nullptr, p, best, best_triangle, best_hit};
+    freshSearch(model, scratch, search);
   }
+  scratch.last_point = p;
   best_triangle = search.best_triangle;
   best_hit = search.best_hit;
   scratch.nodes_visited = search.nodes_visited;
