@@ -51,6 +51,36 @@ int treeDepth(const SurfaceBvh& bvh) {
   return depth;
 }
 
+// Depth, the compact box copy, parents and leaves of FCL's tree (see SurfaceModel); sets
+// `error` if the tree is too deep for the query stack.
+void copyTree(const SurfaceBvh& bvh, std::size_t m, SurfaceModel& model, std::string& error) {
+  model.bvh_depth = treeDepth(bvh);
+  if (model.bvh_depth + 2 > QueryScratch::kStackCapacity) {
+    error = "bvh: tree depth " + std::to_string(model.bvh_depth) +
+            " exceeds the query stack capacity " + std::to_string(QueryScratch::kStackCapacity);
+    return;
+  }
+  const auto count = static_cast<std::size_t>(bvh.getNumBVs());
+  model.bvh_boxes.resize(count);
+  model.bvh_parent.assign(count, -1);
+  model.triangle_leaf.assign(m, -1);
+  for (int i = 0; i < bvh.getNumBVs(); ++i) {
+    const auto& node = bvh.getBV(i);
+    BvhBox& box = model.bvh_boxes[static_cast<std::size_t>(i)];
+    box.axes_transposed = node.bv.obb.axis.transpose();
+    box.center = node.bv.obb.To;
+    box.extent = node.bv.obb.extent;
+    box.first_child = node.first_child;
+    box.triangle = node.isLeaf() ? node.primitiveId() : -1;
+    if (node.isLeaf()) {
+      model.triangle_leaf[static_cast<std::size_t>(box.triangle)] = i;
+    } else {
+      model.bvh_parent[static_cast<std::size_t>(node.leftChild())] = i;
+      model.bvh_parent[static_cast<std::size_t>(node.rightChild())] = i;
+    }
+  }
+}
+
 }  // namespace
 
 SurfaceBuildResult buildSurfaceModel(geometry::TriangleMesh mesh,
@@ -67,10 +97,47 @@ SurfaceBuildResult buildSurfaceModel(geometry::TriangleMesh mesh,
     return result;
   }
   try {
+    const double main_cpu_start = threadCpuMs();
     auto model = std::make_shared<SurfaceModel>();
     model->id = g_next_model_id.fetch_add(1);
     const std::size_t n = mesh.vertices.size();
     const std::size_t m = mesh.triangles.size();
+
+    // The FCL tree and its compact copy for the RT query need only the validated mesh: build
+    // them on a second thread while this one computes the normals, the adjacency and the chart.
+    auto bvh = std::make_shared<SurfaceBvh>();
+    bool bvh_ok = false;
+    std::string tree_error;
+    double bvh_ms = 0.0, bvh_cpu_ms = 0.0;
+    SurfaceModel& target = *model;
+    std::thread bvh_thread([&mesh, &bvh, &bvh_ok, &tree_error, &bvh_ms, &bvh_cpu_ms, &target, m,
+                            n] {
+      const auto bvh_start = std::chrono::steady_clock::now();
+      const double cpu_start = threadCpuMs();
+      try {
+        std::vector<fcl::Triangle> triangles;
+        triangles.reserve(m);
+        for (const auto& tri : mesh.triangles) {
+          triangles.emplace_back(static_cast<std::size_t>(tri[0]), static_cast<std::size_t>(tri[1]),
+                                 static_cast<std::size_t>(tri[2]));
+        }
+        bvh_ok = bvh->beginModel(static_cast<int>(m), static_cast<int>(n)) == fcl::BVH_OK &&
+                 bvh->addSubModel(mesh.vertices, triangles) == fcl::BVH_OK &&
+                 bvh->endModel() == fcl::BVH_OK;
+        if (bvh_ok) copyTree(*bvh, m, target, tree_error);
+      } catch (const std::exception&) {
+        bvh_ok = false;  // out of memory: reported as a failed build
+      }
+      bvh_ms = millisecondsSince(bvh_start);
+      bvh_cpu_ms = threadCpuMs() - cpu_start;
+    });
+    // Joins the tree thread on every way out of this scope (early error returns, exceptions).
+    struct Joiner {
+      std::thread& thread;
+      ~Joiner() {
+        if (thread.joinable()) thread.join();
+      }
+    } joiner{bvh_thread};
 
     // Face normals and angle-weighted vertex normals.
     model->face_normals.resize(m);
@@ -158,83 +225,30 @@ SurfaceBuildResult buildSurfaceModel(geometry::TriangleMesh mesh,
     }
 
     model->build_timings.normals_ms = millisecondsSince(build_start);
-    // The FCL tree and the chart are independent: build the tree on a second thread.
-    auto bvh = std::make_shared<SurfaceBvh>();
-    bool bvh_ok = false;
-    double bvh_ms = 0.0, bvh_cpu_ms = 0.0;
-    std::thread bvh_thread([&mesh, &bvh, &bvh_ok, &bvh_ms, &bvh_cpu_ms, m, n] {
-      const auto bvh_start = std::chrono::steady_clock::now();
-      const double cpu_start = threadCpuMs();
-      try {
-        std::vector<fcl::Triangle> triangles;
-        triangles.reserve(m);
-        for (const auto& tri : mesh.triangles) {
-          triangles.emplace_back(static_cast<std::size_t>(tri[0]), static_cast<std::size_t>(tri[1]),
-                                 static_cast<std::size_t>(tri[2]));
-        }
-        bvh_ok = bvh->beginModel(static_cast<int>(m), static_cast<int>(n)) == fcl::BVH_OK &&
-                 bvh->addSubModel(mesh.vertices, triangles) == fcl::BVH_OK &&
-                 bvh->endModel() == fcl::BVH_OK;
-      } catch (const std::exception&) {
-        bvh_ok = false;  // out of memory: reported as a failed build
-      }
-      bvh_ms = millisecondsSince(bvh_start);
-      bvh_cpu_ms = threadCpuMs() - cpu_start;
-    });
     // Chart.
     const auto chart_start = std::chrono::steady_clock::now();
-    const double chart_cpu_start = threadCpuMs();
-    std::optional<std::string> chart_error;
-    try {
-      chart_error = buildChart(mesh, params.chart, model->chart);
-      if (!chart_error) {
-        model->build_timings.chart_ms = millisecondsSince(chart_start);
-        const auto orientation_start = std::chrono::steady_clock::now();
-        model->orientation_normals = smoothOrientationNormals(
-            mesh, model->chart, model->vertex_normals, params.orientation_smoothing_m);
-        model->orientation_smoothing_m = std::max(0.0, params.orientation_smoothing_m);
-        model->build_timings.orientation_ms = millisecondsSince(orientation_start);
-      }
-    } catch (...) {
-      bvh_thread.join();
-      throw;
-    }
-    bvh_thread.join();
+    const std::optional<std::string> chart_error = buildChart(mesh, params.chart, model->chart);
     if (chart_error) {
       result.error = "chart: " + *chart_error;
       return result;
     }
-    model->build_timings.chart_cpu_ms = threadCpuMs() - chart_cpu_start;
+    model->build_timings.chart_ms = millisecondsSince(chart_start);
+    const auto orientation_start = std::chrono::steady_clock::now();
+    model->orientation_normals = smoothOrientationNormals(mesh, model->chart, model->vertex_normals,
+                                                          params.orientation_smoothing_m);
+    model->orientation_smoothing_m = std::max(0.0, params.orientation_smoothing_m);
+    model->build_timings.orientation_ms = millisecondsSince(orientation_start);
+    model->build_timings.chart_cpu_ms = threadCpuMs() - main_cpu_start;
+    bvh_thread.join();
     model->build_timings.bvh_cpu_ms = bvh_cpu_ms;
     model->build_timings.bvh_ms = bvh_ms;
     if (!bvh_ok) {
       result.error = "bvh: FCL could not build the BVHModel";
       return result;
     }
-    model->bvh_depth = treeDepth(*bvh);
-    if (model->bvh_depth + 2 > QueryScratch::kStackCapacity) {
-      result.error = "bvh: tree depth " + std::to_string(model->bvh_depth) +
-                     " exceeds the query stack capacity " +
-                     std::to_string(QueryScratch::kStackCapacity);
+    if (!tree_error.empty()) {
+      result.error = tree_error;
       return result;
-    }
-    model->bvh_boxes.resize(static_cast<std::size_t>(bvh->getNumBVs()));
-    model->bvh_parent.assign(static_cast<std::size_t>(bvh->getNumBVs()), -1);
-    model->triangle_leaf.assign(m, -1);
-    for (int i = 0; i < bvh->getNumBVs(); ++i) {
-      const auto& node = bvh->getBV(i);
-      BvhBox& box = model->bvh_boxes[static_cast<std::size_t>(i)];
-      box.axes_transposed = node.bv.obb.axis.transpose();
-      box.center = node.bv.obb.To;
-      box.extent = node.bv.obb.extent;
-      box.first_child = node.first_child;
-      box.triangle = node.isLeaf() ? node.primitiveId() : -1;
-      if (node.isLeaf()) {
-        model->triangle_leaf[static_cast<std::size_t>(box.triangle)] = i;
-      } else {
-        model->bvh_parent[static_cast<std::size_t>(node.leftChild())] = i;
-        model->bvh_parent[static_cast<std::size_t>(node.rightChild())] = i;
-      }
     }
     model->bvh = std::move(bvh);
     model->build_timings.total_ms = millisecondsSince(build_start);

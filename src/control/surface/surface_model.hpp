@@ -66,8 +66,10 @@ struct SurfaceModel {
   int bvh_depth = 0;                      // levels below the root (a lone root has depth 0)
   double mean_edge_length = 0.0;          // m
   // Where the build time went (ms), for the ingest budget.
-  // Wall times, and the CPU time of the chart and tree threads (the two run in parallel, so on
-  // an unloaded machine the wall time is about normals + max(chart, bvh) CPU time).
+  // Wall times, and the CPU time of the main and tree threads. The tree thread (FCL build plus
+  // the compact box copy) starts right after validation and runs in parallel with the normals
+  // and the chart, so on an unloaded machine the wall time is about
+  // max(normals + chart + orientation, bvh) (chart_cpu_ms also counts the normals).
   struct BuildTimings {
     double normals_ms = 0.0, chart_ms = 0.0, orientation_ms = 0.0, bvh_ms = 0.0, total_ms = 0.0;
     double chart_cpu_ms = 0.0, bvh_cpu_ms = 0.0;
