@@ -96,6 +96,7 @@ void BusRig::controlSide() {
   in.joints_ok = ok;
   in.ft_valid = io_->ftValid();
   in.joints_stamp_s = io_->jointsStampS();
+  in.joints_newest_stamp_s = io_->jointsNewestStampS();
   in.ft_stamp_s = io_->ftStampS();
   core_->step(in, output_);
   if (!output_.torque_enabled) io_->disableTorque();

@@ -117,8 +117,14 @@ TEST_CASE("bus lockstep: a silent node stops the arm and the brakes hold it") {
               safety::toString(safety.state), safety::toString(safety.cause),
               static_cast<unsigned long long>(rig.io().masterEvents()),
               canopen::masterEventName(rig.io().lastEvent().event));
-  CHECK(
-      (safety.state == safety::SafetyState::kStop1 || safety.state == safety::SafetyState::kStop0));
+  for (std::size_t i = 0; i < safety.log.size(); ++i) {
+    std::printf("  event at cycle %lld: %s -> %s\n", static_cast<long long>(safety.log[i].cycle),
+                safety::toString(safety.log[i].watch), safety::toString(safety.log[i].reaction));
+  }
+  // A lost node is a category-1 stop: the other joints still report and are damped to rest,
+  // then the torque goes off and the brakes hold.
+  CHECK(safety.state == safety::SafetyState::kStop1);
+  CHECK(safety.cause == safety::Watch::kJointLost);
   CHECK(rig.io().masterEvents() > 0);
   CHECK(!rig.output().torque_enabled);
   CHECK(rig.sim().plant().brakesEngaged());

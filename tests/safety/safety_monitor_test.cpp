@@ -32,7 +32,7 @@ struct Rig {
     tcp = model::framePose(model.robot, reference, model.tcp_frame);
     input.tau_command = model::computeGravity(model.robot, reference);
     input.time_s = 1.0;
-    input.stamps = {1.0, 1.0, 1.0, 1.0};
+    input.stamps = {1.0, 1.0, 1.0, 1.0, 1.0};
     input.ft_valid = true;
     input.surface_mode = true;
     setPlane(tcp.translation - Vector3(0, 0, 0.005), Eigen::Matrix3d::Identity());
@@ -48,7 +48,7 @@ struct Rig {
     safetyStep(model, data, input, out);
     ++input.cycle;
     input.time_s += model.period_s;
-    input.stamps = {input.time_s, input.time_s, input.time_s, input.time_s};
+    input.stamps = {input.time_s, input.time_s, input.time_s, input.time_s, input.time_s};
     return out;
   }
   bool logged(Watch watch) const {
@@ -107,6 +107,11 @@ TEST_CASE("each watch trips with its reaction, and the event names cycle, value 
                     Eigen::AngleAxisd(0.5, Vector3::UnitX()).toRotationMatrix());
        }},
       {"joints age", Watch::kJointsAge, SafetyState::kStop0,
+       [](Rig& r) {
+         r.input.stamps.joints_s = r.input.time_s - 0.01;
+         r.input.stamps.joints_newest_s = r.input.time_s - 0.01;
+       }},
+      {"one joint lost", Watch::kJointLost, SafetyState::kStop1,
        [](Rig& r) { r.input.stamps.joints_s = r.input.time_s - 0.01; }},
       {"F/T age", Watch::kFtAge, SafetyState::kStop1,
        [](Rig& r) { r.input.stamps.ft_s = r.input.time_s - 0.01; }},
@@ -250,14 +255,16 @@ TEST_CASE("faults only escalate, latch until reset, and re-trip if the cause per
   Rig rig;
   rig.input.force = Vector3(0, 0, 3.5);
   CHECK(rig.step().state == SafetyState::kRetreat);
-  rig.input.stamps.joints_s = rig.input.time_s - 1.0;
+  rig.input.stamps.joints_s = rig.input.time_s - 1.0;  // every joint stale
+  rig.input.stamps.joints_newest_s = rig.input.time_s - 1.0;
   SafetyOutput out;
   safetyStep(rig.model, rig.data, rig.input, out);
   CHECK(out.state == SafetyState::kStop0);
   rig.input.force.setZero();
   rig.input.cycle++;
   rig.input.time_s += 0.001;
-  rig.input.stamps = {rig.input.time_s, rig.input.time_s, rig.input.time_s, rig.input.time_s};
+  rig.input.stamps = {rig.input.time_s, rig.input.time_s, rig.input.time_s, rig.input.time_s,
+                      rig.input.time_s};
   CHECK(rig.step().state == SafetyState::kStop0);  // causes gone, still latched
   safetyReset(rig.data, rig.input.cycle);
   CHECK(rig.step().state == SafetyState::kNormal);

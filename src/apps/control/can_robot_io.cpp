@@ -120,6 +120,7 @@ bool CanRobotIo::read(ipc::RobotStateSample& state) noexcept {
   const std::int64_t now = clock_->nowNs();
   bool ok = true;
   std::int64_t oldest = now;
+  std::int64_t newest = 0;
   for (auto& m : masters_) {
     m.master->processInputs(now);
     for (int d = 0; d < m.master->driveCount(); ++d) {
@@ -129,10 +130,12 @@ bool CanRobotIo::read(ipc::RobotStateSample& state) noexcept {
       state.qdot[j] = f.velocity_rad_s;
       state.tau_measured[j] = f.torque_nm;
       oldest = std::min(oldest, f.stamp_ns);
+      newest = std::max(newest, f.stamp_ns);
       ok = ok && f.state == canopen::DriveState::kOperationEnabled && !m.master->heartbeatLost(d);
     }
   }
   joints_stamp_s_ = static_cast<double>(oldest) * 1e-9;
+  joints_newest_stamp_s_ = static_cast<double>(newest) * 1e-9;
   if (ft_) {
     if (ft_own_bus_) ft_->processInputs(now);
     ft_->updateStale(now);

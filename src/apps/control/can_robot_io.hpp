@@ -48,6 +48,7 @@ class CanRobotIo final : public RobotIo {
   // Times (s, on the I/O clock) the joints / the F/T were last received.
   double nowS() const noexcept override { return static_cast<double>(clock_->nowNs()) * 1e-9; }
   double jointsStampS() const noexcept override { return joints_stamp_s_; }
+  double jointsNewestStampS() const noexcept override { return joints_newest_stamp_s_; }
   double ftStampS() const noexcept override { return ft_stamp_s_; }
   bool ftValid() const noexcept override;
   std::uint64_t masterEvents() const { return events_.load(std::memory_order_relaxed); }
@@ -81,6 +82,7 @@ class CanRobotIo final : public RobotIo {
   bool tared_ = false;
   bool torque_off_ = false;
   double joints_stamp_s_ = 0.0;
+  double joints_newest_stamp_s_ = 0.0;
   double ft_stamp_s_ = 0.0;
   std::string error_;
   std::atomic<std::uint64_t> events_{0};

@@ -169,7 +169,8 @@ void ControlCore::step(const CoreInput& input, CoreOutput& output) noexcept {
   si.force = sensor.rotation * Eigen::Vector3d(s.wrench[0], s.wrench[1], s.wrench[2]);
   si.surface_point = surface_ != nullptr ? &point_ : nullptr;
   si.surface_mode = surface_mode;
-  si.stamps = {input.joints_stamp_s, input.ft_stamp_s, input.time_s, input.time_s};
+  si.stamps = {input.joints_stamp_s, input.ft_stamp_s, input.time_s, input.time_s,
+               input.joints_newest_stamp_s};
   si.overrun = input.overrun;
   safety::SafetyOutput so;
   safety::safetyStep(safety_model_, safety_data_, si, so);

@@ -24,7 +24,8 @@ struct CoreInput {
   const ipc::RobotStateSample* state = nullptr;  // q, qdot, wrench (F/T sensor frame, tared)
   bool joints_ok = false;                        // every drive enabled and reporting
   bool ft_valid = false;
-  double joints_stamp_s = 0.0;  // receive times on the same clock as time_s
+  double joints_stamp_s = 0.0;         // receive times on the same clock as time_s (oldest joint)
+  double joints_newest_stamp_s = 0.0;  // the newest joint's
   double ft_stamp_s = 0.0;
   bool overrun = false;  // the previous cycle missed its budget
 };

@@ -65,6 +65,7 @@ void ControlLoop::run() noexcept {
       in.joints_ok = io_ok;
       in.ft_valid = io_->ftValid();
       in.joints_stamp_s = io_->jointsStampS();
+      in.joints_newest_stamp_s = io_->jointsNewestStampS();
       in.ft_stamp_s = io_->ftStampS();
       const std::uint64_t overruns = stats_.overruns();
       in.overrun = overruns != overruns_seen_;

@@ -33,7 +33,8 @@ class RobotIo {
   virtual void sendTorque(const std::array<double, 7>& tau) noexcept = 0;
   // RT: the I/O's clock (s) and when the joints / the F/T were last received on it.
   virtual double nowS() const noexcept { return 0.0; }
-  virtual double jointsStampS() const noexcept { return 0.0; }
+  virtual double jointsStampS() const noexcept { return 0.0; }  // the oldest joint's
+  virtual double jointsNewestStampS() const noexcept { return jointsStampS(); }
   virtual double ftStampS() const noexcept { return 0.0; }
   virtual bool ftValid() const noexcept { return false; }
   // RT: torque off (the end of a category-1 stop, a category-0 stop).

@@ -79,24 +79,11 @@ JointVector clampToLimits(const JointVector& tau, const JointVector& limit) {
 }  // namespace
 
 const char* toString(Watch watch) {
-  static constexpr const char* kNames[] = {"contact_force_warn",
-                                           "contact_force",
-                                           "total_force",
-                                           "probe_speed",
-                                           "joint_position",
-                                           "joint_velocity",
-                                           "joint_torque",
-                                           "workspace",
-                                           "keep_out",
-                                           "penetration",
-                                           "orientation",
-                                           "joints_age",
-                                           "ft_age",
-                                           "mesh_age",
-                                           "command_age",
-                                           "overrun",
-                                           "non_finite",
-                                           "reset"};
+  static constexpr const char* kNames[] = {
+      "contact_force_warn", "contact_force", "total_force", "probe_speed", "joint_position",
+      "joint_velocity",     "joint_torque",  "workspace",   "keep_out",    "penetration",
+      "orientation",        "joints_age",    "joint_lost",  "ft_age",      "mesh_age",
+      "command_age",        "overrun",       "non_finite",  "reset"};
   return kNames[static_cast<std::size_t>(watch)];
 }
 
@@ -124,6 +111,9 @@ std::array<Reaction, kWatchCount> defaultReactions() {
   r[slot(Watch::kPenetration)] = Reaction::kRetreat;
   r[slot(Watch::kOrientation)] = Reaction::kStop1;
   r[slot(Watch::kJointsAge)] = Reaction::kStop0;  // without fresh joints, damping is blind
+  // One node lost: the others still report, so the arm is damped to rest on them (category 1)
+  // while the lost drive falls back on its own fault reaction (brake).
+  r[slot(Watch::kJointLost)] = Reaction::kStop1;
   r[slot(Watch::kFtAge)] = Reaction::kStop1;
   r[slot(Watch::kMeshAge)] = Reaction::kStop1;
   r[slot(Watch::kCommandAge)] = Reaction::kStop1;
@@ -284,7 +274,11 @@ SafetyState safetyStep(const SafetyModel& model, SafetyData& data, const SafetyI
     const double value = input.time_s - stamp;
     eval.check(watch, !(value <= limit), value, limit);
   };
-  age(Watch::kJointsAge, input.stamps.joints_s, ages.joints);
+  const double newest_joint_s = std::max(input.stamps.joints_s, input.stamps.joints_newest_s);
+  age(Watch::kJointsAge, newest_joint_s, ages.joints);
+  if (input.time_s - newest_joint_s <= ages.joints) {
+    age(Watch::kJointLost, input.stamps.joints_s, ages.joints);
+  }
   if (input.ft_valid) age(Watch::kFtAge, input.stamps.ft_s, ages.ft);
   if (input.surface_mode) age(Watch::kMeshAge, input.stamps.mesh_s, ages.mesh);
   age(Watch::kCommandAge, input.stamps.command_s, ages.command);

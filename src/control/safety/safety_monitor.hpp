@@ -47,11 +47,12 @@ SafetyModel makeSafetyModel(const board::Board& board, const model::Model& robot
 // The default reaction of each watch.
 std::array<Reaction, kWatchCount> defaultReactions();
 
-struct InputStamps {  // time each input was produced, in the clock of SafetyInput::time_s
-  double joints_s = 0.0;
+struct InputStamps {      // time each input was produced, in the clock of SafetyInput::time_s
+  double joints_s = 0.0;  // the oldest joint's
   double ft_s = 0.0;
   double mesh_s = 0.0;
   double command_s = 0.0;
+  double joints_newest_s = 0.0;  // the newest joint's (below joints_s: taken as equal to it)
 };
 
 struct SafetyInput {

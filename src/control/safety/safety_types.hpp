@@ -17,7 +17,8 @@ enum class Watch : std::uint8_t {
   kKeepOut,      // a tool frame closer than the margin to the keep-out plane (table)
   kPenetration,  // d < -penetration_max
   kOrientation,  // probe axis deviates from -n by more than orientation_max
-  kJointsAge,
+  kJointsAge,    // no joint reported within joints_s: the whole arm's feedback is stale
+  kJointLost,    // some joint (a drive or node) did not report within joints_s; the others did
   kFtAge,
   kMeshAge,
   kCommandAge,

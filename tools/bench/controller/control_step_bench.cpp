@@ -82,7 +82,7 @@ IUS_BENCH(control_step) {
     ius::controller::controllerStep(cm, cd, input, output);
     safety_input.cycle = cycle;
     safety_input.time_s = t;
-    safety_input.stamps = {t, t, t, t};
+    safety_input.stamps = {t, t, t, t, t};
     safety_input.q = q;
     safety_input.qdot = qdot;
     safety_input.tau_command = output.tau;
