@@ -1,5 +1,8 @@
 #include "control/surface/closest_point.hpp"
 
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/math/bv/OBBRSS.h>
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -10,12 +13,25 @@ namespace ius::surface {
 namespace {
 
 using Vec3 = Eigen::Vector3d;
+using Node = fcl::BVNode<fcl::OBBRSS<double>>;
 
 // Lower bound of the squared distance from p to anything inside the node: the exact squared
-// distance from p to the node's oriented box (FCL's OBB, copied compactly into bvh_boxes).
-[[gnu::always_inline]] inline double boundSquared(const BvhBox& box, const Vec3& p) {
-  const Vec3 local = box.axes_transposed * (p - box.center);
+// distance from p to the node's oriented box (the OBB of FCL's OBBRSS; axis columns are the
+// box axes).
+[[gnu::always_inline]] inline double boundSquared(const Node& node, const Vec3& p) {
+  const fcl::OBB<double>& box = node.bv.obb;
+  const Vec3 local = box.axis.transpose() * (p - box.To);
   return (local.cwiseAbs() - box.extent).cwiseMax(0.0).squaredNorm();
+}
+
+// FCL's node layout (BVNodeBase): first_child >= 0 for an internal node (children
+// first_child and first_child + 1); a leaf stores -(primitive + 1). Read inline: FCL's
+// isLeaf() and primitiveId() are out-of-line calls.
+inline bool isLeaf(const Node& node) {
+  return node.first_child < 0;
+}
+inline int leafTriangle(const Node& node) {
+  return -(node.first_child + 1);
 }
 
 inline const Vec3& corner(const SurfaceModel& model, int t, int k) {
@@ -98,7 +114,7 @@ namespace {
 // stack writes). Everything it prunes or tests without improving goes to the frontier `out`
 // (see QueryScratch), with its lower bound as key = bound + travel.
 struct Search {
-  const BvhBox* boxes;
+  const Node* boxes;
   const SurfaceModel* model;
   QueryScratch::Entry* stack;
   QueryScratch::FrontierEntry* out;
@@ -134,10 +150,10 @@ struct Search {
         record(entry.node, entry.bound_squared);
         continue;
       }
-      const BvhBox& node = boxes[entry.node];
+      const Node& node = boxes[entry.node];
       ++nodes_visited;
-      if (node.triangle >= 0) {
-        const int t = node.triangle;
+      if (isLeaf(node)) {
+        const int t = leafTriangle(node);
         if (t == best_triangle) continue;
         const TriangleClosestPoint hit = closestPointOnTriangle(
             p, corner(*model, t, 0), corner(*model, t, 1), corner(*model, t, 2));
@@ -185,7 +201,7 @@ struct Search {
 // searching those, innermost first, each pruned by its box, is exact and skips re-deriving the
 // path the previous query already found), else from the root.
 void freshSearch(const SurfaceModel& model, QueryScratch& scratch, Search& search) {
-  const BvhBox* boxes = search.boxes;
+  const Node* boxes = search.boxes;
   search.out = scratch.frontiers[static_cast<std::size_t>(scratch.frontier_current)].data();
   search.out_size = 0;
   search.overflow = false;
@@ -252,7 +268,7 @@ bool closestPoint(const SurfaceModel& model, QueryScratch& scratch, const Vec3& 
   scratch.nodes_visited = 0;
   scratch.triangles_tested = 0;
   if (!p.allFinite()) return false;
-  const BvhBox* boxes = model.bvh_boxes.data();
+  const Node* boxes = &model.bvh->getBV(0);
 
   double best = std::numeric_limits<double>::infinity();
   int best_triangle = -1;

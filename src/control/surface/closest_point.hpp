@@ -1,6 +1,6 @@
 #pragma once
 // RT closest-point query of the probe TCP on a SurfaceModel: traverses the model's FCL
-// BVHModel<OBBRSS> tree (FCL's nodes, children and OBBs, read from the compact bvh_boxes copy)
+// BVHModel<OBBRSS> tree (FCL's nodes, children and OBBs, read in place)
 // with a fixed-size stack, nearer child first, pruning with the exact point-to-OBB distance
 // (a true lower bound, so the result is exact), and starts from the last query's triangle as the
 // initial upper bound (warm start). Exact point-triangle closest point (Ericson, Real-Time

@@ -198,22 +198,24 @@ std::optional<std::string> buildChart(const TriangleMesh& mesh, const ChartParam
       unknown[static_cast<std::size_t>(i)] = next++;
     }
     if (next == 0) return std::string("mesh too small for a chart");
+    // Only the lower triangle: SimplicialLDLT reads no other part. The diagonal is summed
+    // densely; the off-diagonal entries (one per triangle corner) go through triplets.
     std::vector<Eigen::Triplet<double>> entries;
-    entries.reserve(static_cast<std::size_t>(12 * m));
+    entries.reserve(static_cast<std::size_t>(3 * m + next));
+    std::vector<double> diagonal(static_cast<std::size_t>(next), 0.0);
     for (int t = 0; t < m; ++t) {
       const Eigen::Vector3i& tri = mesh.triangles[static_cast<std::size_t>(t)];
       for (int k = 0; k < 3; ++k) {
         const double w = cot[static_cast<std::size_t>(t)][k];
         const int a = unknown[static_cast<std::size_t>(tri[(k + 1) % 3])];
         const int b = unknown[static_cast<std::size_t>(tri[(k + 2) % 3])];
-        if (a >= 0) entries.emplace_back(a, a, w);
-        if (b >= 0) entries.emplace_back(b, b, w);
-        if (a >= 0 && b >= 0) {
-          entries.emplace_back(a, b, -w);
-          entries.emplace_back(b, a, -w);
-        }
+        if (a >= 0) diagonal[static_cast<std::size_t>(a)] += w;
+        if (b >= 0) diagonal[static_cast<std::size_t>(b)] += w;
+        if (a >= 0 && b >= 0) entries.emplace_back(std::max(a, b), std::min(a, b), -w);
       }
     }
+    for (int i = 0; i < next; ++i)
+      entries.emplace_back(i, i, diagonal[static_cast<std::size_t>(i)]);
     Eigen::SparseMatrix<double> laplacian(next, next);
     laplacian.setFromTriplets(entries.begin(), entries.end());
     Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
@@ -222,59 +224,58 @@ std::optional<std::string> buildChart(const TriangleMesh& mesh, const ChartParam
       return std::string("chart: cotan Laplacian factorisation failed");
     }
 
-    std::vector<Eigen::Matrix2d> rotations(static_cast<std::size_t>(m));
     Eigen::MatrixX2d rhs(next, 2);
+    Eigen::MatrixX2d solution(next, 2);
     double previous_energy = std::numeric_limits<double>::infinity();
     chart.iterations = 0;
     for (int iteration = 0; iteration < params.max_iterations; ++iteration) {
-      // Local step: the best rotation per triangle, and the energy of the current u.
+      // Local step: the best rotation per triangle and the energy of the current u; in the
+      // same pass the global step's right-hand side for those rotations (discarded if the
+      // energy shows convergence).
       double energy = 0.0;
-      for (int t = 0; t < m; ++t) {
-        const Eigen::Vector3i& tri = mesh.triangles[static_cast<std::size_t>(t)];
-        const FlatTriangle& flat = flats[static_cast<std::size_t>(t)];
-        Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
-        for (int k = 0; k < 3; ++k) {
-          const int i = (k + 1) % 3, j = (k + 2) % 3;
-          const Eigen::Vector2d du = (u.row(tri[i]) - u.row(tri[j])).transpose();
-          covariance +=
-              cot[static_cast<std::size_t>(t)][k] * du * (flat.x[i] - flat.x[j]).transpose();
-        }
-        const double angle =
-            std::atan2(covariance(1, 0) - covariance(0, 1), covariance(0, 0) + covariance(1, 1));
-        Eigen::Matrix2d& r = rotations[static_cast<std::size_t>(t)];
-        r << std::cos(angle), -std::sin(angle), std::sin(angle), std::cos(angle);
-        for (int k = 0; k < 3; ++k) {
-          const int i = (k + 1) % 3, j = (k + 2) % 3;
-          const Eigen::Vector2d du = (u.row(tri[i]) - u.row(tri[j])).transpose();
-          energy += cot[static_cast<std::size_t>(t)][k] *
-                    (du - r * (flat.x[i] - flat.x[j])).squaredNorm();
-        }
-      }
-      if (previous_energy - energy < params.relative_tolerance * previous_energy) break;
-      previous_energy = energy;
-      // Global step: L u = b with pinned vertices moved to the right-hand side.
       rhs.setZero();
       for (int t = 0; t < m; ++t) {
         const Eigen::Vector3i& tri = mesh.triangles[static_cast<std::size_t>(t)];
         const FlatTriangle& flat = flats[static_cast<std::size_t>(t)];
-        const Eigen::Matrix2d& r = rotations[static_cast<std::size_t>(t)];
+        const Eigen::Vector3d& w = cot[static_cast<std::size_t>(t)];
+        Eigen::Vector2d du[3], dx[3];
+        Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
         for (int k = 0; k < 3; ++k) {
+          const int i = (k + 1) % 3, j = (k + 2) % 3;
+          du[k] = (u.row(tri[i]) - u.row(tri[j])).transpose();
+          dx[k] = flat.x[i] - flat.x[j];
+          covariance.noalias() += w[k] * du[k] * dx[k].transpose();
+        }
+        // The rotation closest to the covariance: angle atan2(c10 - c01, c00 + c11), taken as
+        // the normalised vector instead of atan2, cos and sin.
+        const double along = covariance(0, 0) + covariance(1, 1);
+        const double across = covariance(1, 0) - covariance(0, 1);
+        const double length = std::hypot(along, across);
+        const double cosine = length > 0.0 ? along / length : 1.0;
+        const double sine = length > 0.0 ? across / length : 0.0;
+        Eigen::Matrix2d r;
+        r << cosine, -sine, sine, cosine;
+        for (int k = 0; k < 3; ++k) {
+          const Eigen::Vector2d rotated = r * dx[k];
+          energy += w[k] * (du[k] - rotated).squaredNorm();
+          // Global step: L u = b with pinned vertices moved to the right-hand side.
           const int vi = tri[(k + 1) % 3], vj = tri[(k + 2) % 3];
-          const double w = cot[static_cast<std::size_t>(t)][k];
-          const Eigen::Vector2d rij = w * (r * (flat.x[(k + 1) % 3] - flat.x[(k + 2) % 3]));
-          const int a = unknown[static_cast<std::size_t>(vi)];
-          const int b = unknown[static_cast<std::size_t>(vj)];
-          if (a >= 0) {
-            rhs.row(a) += rij.transpose();
-            if (b < 0) rhs.row(a) += w * u.row(vj);
+          const Eigen::Vector2d rij = w[k] * rotated;
+          const int ai = unknown[static_cast<std::size_t>(vi)];
+          const int bj = unknown[static_cast<std::size_t>(vj)];
+          if (ai >= 0) {
+            rhs.row(ai) += rij.transpose();
+            if (bj < 0) rhs.row(ai) += w[k] * u.row(vj);
           }
-          if (b >= 0) {
-            rhs.row(b) -= rij.transpose();
-            if (a < 0) rhs.row(b) += w * u.row(vi);
+          if (bj >= 0) {
+            rhs.row(bj) -= rij.transpose();
+            if (ai < 0) rhs.row(bj) += w[k] * u.row(vi);
           }
         }
       }
-      const Eigen::MatrixX2d solution = solver.solve(rhs);
+      if (previous_energy - energy < params.relative_tolerance * previous_energy) break;
+      previous_energy = energy;
+      solution = solver.solve(rhs);
       for (int i = 0; i < n; ++i) {
         const int a = unknown[static_cast<std::size_t>(i)];
         if (a >= 0) u.row(i) = solution.row(a);

@@ -51,29 +51,21 @@ int treeDepth(const SurfaceBvh& bvh) {
   return depth;
 }
 
-// Depth, the compact box copy, parents and leaves of FCL's tree (see SurfaceModel); sets
-// `error` if the tree is too deep for the query stack.
-void copyTree(const SurfaceBvh& bvh, std::size_t m, SurfaceModel& model, std::string& error) {
+// Depth, parents and leaves of FCL's tree (see SurfaceModel); sets `error` if the tree is too
+// deep for the query stack.
+void indexTree(const SurfaceBvh& bvh, std::size_t m, SurfaceModel& model, std::string& error) {
   model.bvh_depth = treeDepth(bvh);
   if (model.bvh_depth + 2 > QueryScratch::kStackCapacity) {
     error = "bvh: tree depth " + std::to_string(model.bvh_depth) +
             " exceeds the query stack capacity " + std::to_string(QueryScratch::kStackCapacity);
     return;
   }
-  const auto count = static_cast<std::size_t>(bvh.getNumBVs());
-  model.bvh_boxes.resize(count);
-  model.bvh_parent.assign(count, -1);
+  model.bvh_parent.assign(static_cast<std::size_t>(bvh.getNumBVs()), -1);
   model.triangle_leaf.assign(m, -1);
   for (int i = 0; i < bvh.getNumBVs(); ++i) {
     const auto& node = bvh.getBV(i);
-    BvhBox& box = model.bvh_boxes[static_cast<std::size_t>(i)];
-    box.axes_transposed = node.bv.obb.axis.transpose();
-    box.center = node.bv.obb.To;
-    box.extent = node.bv.obb.extent;
-    box.first_child = node.first_child;
-    box.triangle = node.isLeaf() ? node.primitiveId() : -1;
     if (node.isLeaf()) {
-      model.triangle_leaf[static_cast<std::size_t>(box.triangle)] = i;
+      model.triangle_leaf[static_cast<std::size_t>(node.primitiveId())] = i;
     } else {
       model.bvh_parent[static_cast<std::size_t>(node.leftChild())] = i;
       model.bvh_parent[static_cast<std::size_t>(node.rightChild())] = i;
@@ -103,8 +95,8 @@ SurfaceBuildResult buildSurfaceModel(geometry::TriangleMesh mesh,
     const std::size_t n = mesh.vertices.size();
     const std::size_t m = mesh.triangles.size();
 
-    // The FCL tree and its compact copy for the RT query need only the validated mesh: build
-    // them on a second thread while this one computes the normals, the adjacency and the chart.
+    // The FCL tree and its index for the RT query need only the validated mesh: build them on
+    // a second thread while this one computes the normals, the adjacency and the chart.
     auto bvh = std::make_shared<SurfaceBvh>();
     bool bvh_ok = false;
     std::string tree_error;
@@ -124,7 +116,7 @@ SurfaceBuildResult buildSurfaceModel(geometry::TriangleMesh mesh,
         bvh_ok = bvh->beginModel(static_cast<int>(m), static_cast<int>(n)) == fcl::BVH_OK &&
                  bvh->addSubModel(mesh.vertices, triangles) == fcl::BVH_OK &&
                  bvh->endModel() == fcl::BVH_OK;
-        if (bvh_ok) copyTree(*bvh, m, target, tree_error);
+        if (bvh_ok) indexTree(*bvh, m, target, tree_error);
       } catch (const std::exception&) {
         bvh_ok = false;  // out of memory: reported as a failed build
       }

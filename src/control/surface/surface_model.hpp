@@ -29,17 +29,6 @@ namespace ius::surface {
 
 using SurfaceBvh = fcl::BVHModel<fcl::OBBRSS<double>>;
 
-// FCL's oriented box of one BVH node, copied into a compact, cache-line aligned array in FCL's
-// node order (same indices, same children), so the RT traversal touches 128 bytes per node
-// instead of FCL's 256-byte BVNode<OBBRSS>.
-struct alignas(64) BvhBox {
-  Eigen::Matrix3d axes_transposed;  // rows: the OBB axes
-  Eigen::Vector3d center;
-  Eigen::Vector3d extent;  // half lengths
-  int first_child;         // FCL's: >= 0 internal (children first_child, first_child + 1)
-  int triangle;            // leaf: the triangle index; -1 for internal nodes
-};
-
 struct SurfaceModel {
   std::uint64_t id = 0;  // unique per build; query scratch uses it to drop a stale warm start
   geometry::TriangleMesh mesh;
@@ -59,15 +48,16 @@ struct SurfaceModel {
   std::vector<int> vertex_triangle_offsets;
   std::vector<int> vertex_triangles;
   SurfaceChart chart;
-  std::shared_ptr<const SurfaceBvh> bvh;  // model frame = base frame; leaves hold one triangle
-  std::vector<BvhBox> bvh_boxes;          // bvh_boxes[i] mirrors bvh->getBV(i).bv.obb
-  std::vector<int> bvh_parent;            // parent node of each node (-1 for the root)
-  std::vector<int> triangle_leaf;         // leaf node holding each triangle
-  int bvh_depth = 0;                      // levels below the root (a lone root has depth 0)
-  double mean_edge_length = 0.0;          // m
+  // Model frame = base frame; leaves hold one triangle. The RT query reads its nodes (OBBs)
+  // directly: with the query's frontier reuse a compact copy no longer paid for its 25 MB.
+  std::shared_ptr<const SurfaceBvh> bvh;
+  std::vector<int> bvh_parent;     // parent node of each node (-1 for the root)
+  std::vector<int> triangle_leaf;  // leaf node holding each triangle
+  int bvh_depth = 0;               // levels below the root (a lone root has depth 0)
+  double mean_edge_length = 0.0;   // m
   // Where the build time went (ms), for the ingest budget.
   // Wall times, and the CPU time of the main and tree threads. The tree thread (FCL build plus
-  // the compact box copy) starts right after validation and runs in parallel with the normals
+  // the tree index) starts right after validation and runs in parallel with the normals
   // and the chart, so on an unloaded machine the wall time is about
   // max(normals + chart + orientation, bvh) (chart_cpu_ms also counts the normals).
   struct BuildTimings {
@@ -89,7 +79,8 @@ struct SurfaceBuildResult {
   bool ok() const { return model != nullptr; }
 };
 
-// Off the RT path (allocates; ~0.5 s for 100k triangles). Never throws for bad input.
+// Off the RT path (allocates; ~0.5-1 s for 100k triangles, see build_timings). Never throws for bad
+// input.
 SurfaceBuildResult buildSurfaceModel(geometry::TriangleMesh mesh,
                                      const SurfaceBuildParams& params = {});
 
