@@ -122,11 +122,18 @@ std::optional<std::string> buildChart(const TriangleMesh& mesh, const ChartParam
   const int n = static_cast<int>(mesh.vertices.size());
   const int m = static_cast<int>(mesh.triangles.size());
 
-  std::vector<FlatTriangle> flats(static_cast<std::size_t>(m));
+  // Per triangle only its in-plane corners 1 and 2 (corner 0 is the origin): the ARAP loops
+  // need no more, and 32 instead of 96 bytes per triangle matter at ingest (fresh pages are
+  // costly). The axes are recomputed where needed.
+  struct PlanarCorners {
+    Eigen::Vector2d x1, x2;
+  };
+  std::vector<PlanarCorners> flats(static_cast<std::size_t>(m));
   std::vector<Eigen::Vector3d> cot(static_cast<std::size_t>(m));  // half cotangent per corner
   Eigen::Vector3d mean_normal = Eigen::Vector3d::Zero();
   for (int t = 0; t < m; ++t) {
-    const FlatTriangle& flat = flats[static_cast<std::size_t>(t)] = flatten(mesh, t);
+    const FlatTriangle flat = flatten(mesh, t);
+    flats[static_cast<std::size_t>(t)] = {flat.x[1], flat.x[2]};
     for (int k = 0; k < 3; ++k) {
       const Eigen::Vector2d a = flat.x[(k + 1) % 3] - flat.x[k];
       const Eigen::Vector2d b = flat.x[(k + 2) % 3] - flat.x[k];
@@ -236,14 +243,15 @@ std::optional<std::string> buildChart(const TriangleMesh& mesh, const ChartParam
       rhs.setZero();
       for (int t = 0; t < m; ++t) {
         const Eigen::Vector3i& tri = mesh.triangles[static_cast<std::size_t>(t)];
-        const FlatTriangle& flat = flats[static_cast<std::size_t>(t)];
+        const PlanarCorners& corners = flats[static_cast<std::size_t>(t)];
+        const Eigen::Vector2d x[3] = {Eigen::Vector2d::Zero(), corners.x1, corners.x2};
         const Eigen::Vector3d& w = cot[static_cast<std::size_t>(t)];
         Eigen::Vector2d du[3], dx[3];
         Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
         for (int k = 0; k < 3; ++k) {
           const int i = (k + 1) % 3, j = (k + 2) % 3;
           du[k] = (u.row(tri[i]) - u.row(tri[j])).transpose();
-          dx[k] = flat.x[i] - flat.x[j];
+          dx[k] = x[i] - x[j];
           covariance.noalias() += w[k] * du[k] * dx[k].transpose();
         }
         // The rotation closest to the covariance: angle atan2(c10 - c01, c00 + c11), taken as
@@ -292,7 +300,7 @@ std::optional<std::string> buildChart(const TriangleMesh& mesh, const ChartParam
     corner_s[k] = u.row(origin_tri[k]).transpose();
     origin_s += origin_bary[k] * corner_s[k];
   }
-  const FlatTriangle& origin_flat = flats[static_cast<std::size_t>(origin_triangle)];
+  const FlatTriangle origin_flat = flatten(mesh, origin_triangle);
   const Eigen::Vector2d direction_chart =
       chartJacobian(origin_flat, corner_s) * (origin_flat.axes.transpose() * params.s1_direction);
   if (direction_chart.norm() < 1e-12) {
@@ -313,7 +321,7 @@ std::optional<std::string> buildChart(const TriangleMesh& mesh, const ChartParam
   chart.flipped_triangles = 0;
   for (int t = 0; t < m; ++t) {
     const Eigen::Vector3i& tri = mesh.triangles[static_cast<std::size_t>(t)];
-    const FlatTriangle& flat = flats[static_cast<std::size_t>(t)];
+    const FlatTriangle flat = flatten(mesh, t);
     const Eigen::Vector2d su[3] = {chart.s[static_cast<std::size_t>(tri[0])],
                                    chart.s[static_cast<std::size_t>(tri[1])],
                                    chart.s[static_cast<std::size_t>(tri[2])]};
