@@ -124,11 +124,13 @@ struct Search {
   TriangleClosestPoint best_hit;
   double travel = 0.0;
   int out_size = 0;
+  bool recording = true;
   bool overflow = false;
   int nodes_visited = 0;
   int triangles_tested = 0;
 
   void record(int node, double bound_squared) noexcept {
+    if (!recording) return;
     if (out_size == QueryScratch::kFrontierCapacity) {
       overflow = true;
       return;
@@ -199,12 +201,15 @@ struct Search {
 // Fresh search into scratch.frontier: bottom-up from the warm-start leaf if there is one
 // (every other triangle lies in exactly one sibling subtree of the leaf's ancestors, so
 // searching those, innermost first, each pruned by its box, is exact and skips re-deriving the
-// path the previous query already found), else from the root.
-void freshSearch(const SurfaceModel& model, QueryScratch& scratch, Search& search) {
+// path the previous query already found), else from the root. Records the frontier only if
+// `record` (callers that jump between distant points, e.g. samples over a probe face, would
+// not reuse it).
+void freshSearch(const SurfaceModel& model, QueryScratch& scratch, Search& search, bool record) {
   const Node* boxes = search.boxes;
   search.out = scratch.frontiers[static_cast<std::size_t>(scratch.frontier_current)].data();
   search.out_size = 0;
   search.overflow = false;
+  search.recording = record;
   search.travel = 0.0;
   if (search.best_triangle >= 0) {
     int node = model.triangle_leaf[static_cast<std::size_t>(search.best_triangle)];
@@ -219,7 +224,7 @@ void freshSearch(const SurfaceModel& model, QueryScratch& scratch, Search& searc
     search.subtree(0, boundSquared(boxes[0], search.p));
   }
   scratch.travel = 0.0;
-  scratch.frontier_size = search.overflow ? -1 : search.out_size;
+  scratch.frontier_size = search.overflow || !record ? -1 : search.out_size;
   ++scratch.frontier_rebuilds;
 }
 
@@ -287,14 +292,14 @@ bool closestPoint(const SurfaceModel& model, QueryScratch& scratch, const Vec3& 
 
   Search search{boxes, &model, scratch.stack.data(), nullptr, p, best, best_triangle, best_hit};
   const double step = (p - scratch.last_point).norm();
-  const bool incremental =
-      warm && scratch.frontier_size >= 0 &&
-      scratch.frontier_size <= QueryScratch::kFrontierRebuildSize &&
-      scratch.travel + step <= QueryScratch::kFrontierTravelEdges * model.mean_edge_length;
+  const double travel_budget = QueryScratch::kFrontierTravelEdges * model.mean_edge_length;
+  const bool incremental = warm && scratch.frontier_size >= 0 &&
+                           scratch.frontier_size <= QueryScratch::kFrontierRebuildSize &&
+                           scratch.travel + step <= travel_budget;
   if (!incremental || !frontierSearch(scratch, search, step)) {
     // Restart from the warm-start triangle alone (the frontier search may have moved on).
     search = Search{boxes, &model, scratch.stack.data(), nullptr, p, best, best_triangle, best_hit};
-    freshSearch(model, scratch, search);
+    freshSearch(model, scratch, search, step <= travel_budget);
   }
   scratch.last_point = p;
   best_triangle = search.best_triangle;

@@ -27,7 +27,8 @@ namespace ius::surface {
 // a path length L a bound b is still a bound b - L: the next query re-examines only the entries
 // whose bound fell below its current best distance, which keeps the result exact. The frontier
 // is rebuilt by a fresh search when it grows, overflows or p has travelled farther than
-// kFrontierTravelEdges mean edge lengths since it was built (that also covers jumps).
+// kFrontierTravelEdges mean edge lengths since it was built; after a jump that long no frontier
+// is recorded (a caller alternating between distant points would never reuse it).
 struct QueryScratch {
   static constexpr int kStackCapacity = 128;
   static constexpr int kFrontierCapacity = 256;
