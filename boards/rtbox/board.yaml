@@ -18,7 +18,7 @@ robot:
     camera:    {xyz: [0.075, 0, 0.045], rpy: [0, 0, 0]}      # optical frame: z along the view
   payloads:                     # mass, CoM on the flange, inertia about the CoM (ixx iyy izz ixy ixz iyz)
     - {name: ft_sensor, mass_kg: 0.092, com_m: [0, 0, 0.008], inertia: [2.5e-5, 2.5e-5, 4.0e-5, 0, 0, 0]}
-    - {name: probe,     mass_kg: 0.350, com_m: [0, 0, 0.100], inertia: [6.0e-4, 5.0e-4, 1.5e-4, 0, 0, 0]}
+    - {name: probe,     mass_kg: 0.350, com_m: [0, 0, 0.100], inertia: [6.0e-4, 5.0e-4, 1.5e-4, 0, 0, 0], on_ft_sensor: true}
     - {name: camera,    mass_kg: 0.120, com_m: [0.075, 0, 0.030], inertia: [1.2e-4, 2.0e-5, 1.2e-4, 0, 0, 0]}
 
 control:

@@ -31,6 +31,8 @@ struct Payload {
   Vector3 com_m = Vector3::Zero();  // in the flange frame
   // Inertia about the CoM in flange axes: ixx iyy izz ixy ixz iyz (kg m^2).
   Vector6 inertia = Vector6::Zero();
+  // Mounted on the F/T sensor's tool side (the probe): its weight is in every F/T reading.
+  bool on_ft_sensor = false;
 };
 
 struct ToolFrame {

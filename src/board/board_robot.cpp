@@ -16,7 +16,7 @@ Offset parseOffset(const YamlField& field) {
 namespace {
 
 Payload parsePayload(const YamlField& field) {
-  field.allowKeys({"name", "mass_kg", "com_m", "inertia"});
+  field.allowKeys({"name", "mass_kg", "com_m", "inertia", "on_ft_sensor"});
   Payload payload;
   payload.name = field.at("name").text();
   payload.mass_kg = field.at("mass_kg").nonNegative();
@@ -30,6 +30,7 @@ Payload parsePayload(const YamlField& field) {
     inertia.fail("[ixx iyy izz ixy ixz iyz] of a physical body (principal moments >= 0, "
                  "triangle inequality)");
   }
+  if (auto on_ft = field.find("on_ft_sensor")) payload.on_ft_sensor = on_ft->boolean();
   return payload;
 }
 

@@ -3,6 +3,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "drivers/ft/tool_gravity.hpp"
+
 #include "sim/plant/analytic_tissue.hpp"
 #include "sim/plant/plant.hpp"
 #include "sim/plant/winkler_contact.hpp"
@@ -161,6 +163,8 @@ TEST_CASE("In the plant the F/T sensor reports the tissue wrench in its own fram
   options.sensor_noise = false;
   ius::sim::Plant plant(board, options);
   plant.reset(ius::sim::testing::homePosture());
+  const ius::ft::ToolGravity tool(board);
+  REQUIRE(tool.massKg() > 0.0);
   const Eigen::Isometry3d tcp = plant.state().probe_tcp;
   const Vector3d normal = -tcp.linear().col(2);  // tissue faces the probe face
   for (double depth : {0.001, 0.002, 0.004}) {
@@ -170,10 +174,13 @@ TEST_CASE("In the plant the F/T sensor reports the tissue wrench in its own fram
     CHECK((s.contact.force - 300.0 * depth * normal).norm() < 1e-9);
     // Sensor frame is parallel to the flange (and to the TCP) on the sim board: -z force.
     const Eigen::Isometry3d sensor = s.flange * Eigen::Translation3d(board.ft->on_flange.xyz);
+    // The reading is the contact plus the weight of the probe the sensor carries.
+    const ius::ft::Wrench weight = tool.inSensorFrame(sensor.linear());
+    const ius::ft::Wrench contact = s.wrench_true - weight;
     const Vector3d expected_force = sensor.linear().transpose() * s.contact.force;
-    CHECK((s.wrench_true.head<3>() - expected_force).norm() < 1e-9);
-    CHECK(s.wrench_true[2] == Approx(-300.0 * depth).epsilon(1e-9));
-    CHECK(s.wrench_true.tail<3>().norm() < 1e-9);  // force on the sensor axis: no moment
+    CHECK((contact.head<3>() - expected_force).norm() < 1e-9);
+    CHECK(contact[2] == Approx(-300.0 * depth).epsilon(1e-9));
+    CHECK(contact.tail<3>().norm() < 1e-9);  // force on the sensor axis: no moment
   }
   plant.setTissue(nullptr);
 }

@@ -13,7 +13,8 @@ ControlCore::ControlCore(const board::Board& board, surface::SurfaceSlot* slot)
       controller_model_(controller::makeControllerModel(board, robot_)),
       safety_model_(safety::makeSafetyModel(board, robot_)),
       setpoints_(controller::setpointLimitsFromBoard(board)),
-      slot_(slot) {
+      slot_(slot),
+      tool_gravity_(ft::ToolGravity(board)) {
   controller::initControllerData(controller_model_, controller_data_);
   safety::initSafetyData(safety_model_, safety_data_);
   ft_frame_ = model::frameIndex(robot_, "ft_sensor");
@@ -157,8 +158,13 @@ void ControlCore::step(const CoreInput& input, CoreOutput& output) noexcept {
   controller::ControllerOutput out;
   controller::controllerStep(controller_model_, controller_data_, in, out);
 
-  // The F/T force into the base frame with the measured kinematics (the sensor is tared).
+  // The F/T force into the base frame with the measured kinematics. The I/O tared the sensor on
+  // its first valid sample; the probe's weight change since then (it tilts) is removed here.
   const model::Transform sensor = model::framePose(robot_, controller_data_.robot, ft_frame_);
+  ft::Wrench reading;
+  for (int k = 0; k < 6; ++k) reading[k] = s.wrench[k];
+  const ft::Wrench contact =
+      input.ft_valid ? tool_gravity_.apply(reading, sensor.rotation) : reading;
   safety::SafetyInput si;
   si.cycle = input.cycle;
   si.time_s = input.time_s;
@@ -166,7 +172,7 @@ void ControlCore::step(const CoreInput& input, CoreOutput& output) noexcept {
   si.qdot = qdot;
   si.tau_command = out.tau;
   si.ft_valid = input.ft_valid;
-  si.force = sensor.rotation * Eigen::Vector3d(s.wrench[0], s.wrench[1], s.wrench[2]);
+  si.force = sensor.rotation * contact.head<3>();
   si.surface_point = surface_ != nullptr ? &point_ : nullptr;
   si.surface_mode = surface_mode;
   si.stamps = {input.joints_stamp_s, input.ft_stamp_s, input.time_s, input.time_s,

@@ -14,6 +14,7 @@
 #include "control/safety/safety_monitor.hpp"
 #include "control/surface/closest_point.hpp"
 #include "control/surface/surface_slot.hpp"
+#include "drivers/ft/tool_gravity.hpp"
 #include "ipc/robot_state_channel.hpp"
 
 namespace ius::apps {
@@ -70,6 +71,7 @@ class ControlCore {
   surface::QueryScratch scratch_;
   surface::SurfacePoint point_;
   model::FrameIndex ft_frame_ = -1;
+  ft::ToolGravityCompensation tool_gravity_;
   runtime::CommandType mode_ = runtime::CommandType::kHold;
   bool have_q_ = false;
   bool hold_pending_ = true;  // capture the hold target at the next measured q

@@ -4,5 +4,5 @@ find_package(mujoco REQUIRED)
 ius_add_library(ius_plant
   SOURCES analytic_tissue.cpp mesh_tissue.cpp winkler_contact.cpp sensor_noise.cpp
           plant.cpp
-  PUBLIC_LIBS ius_board ius_model ius_surface Eigen3::Eigen
+  PUBLIC_LIBS ius_board ius_model ius_surface ius_ft Eigen3::Eigen
   PRIVATE_LIBS mujoco::mujoco)

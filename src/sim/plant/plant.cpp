@@ -137,7 +137,8 @@ Eigen::Isometry3d bodyPose(const mjData* d, int body) {
 Plant::Plant(const board::Board& board, const PlantOptions& options)
     : config_(board.plant.value_or(board::PlantConfig{})),
       options_(options),
-      contact_model_(config_.tissue) {
+      contact_model_(config_.tissue),
+      tool_gravity_(board, options.gravity.value_or(board.robot.gravity)) {
   if (!(config_.timestep_s > 0.0)) {
     throw PlantError("plant.timestep_s = " + std::to_string(config_.timestep_s) + ": expected > 0");
   }
@@ -307,6 +308,8 @@ void Plant::publishState() {
       state_.contact.moment + (state_.probe_tcp.translation() - sensor.translation()).cross(force);
   state_.wrench_true.head<3>() = world_to_sensor * force;
   state_.wrench_true.tail<3>() = world_to_sensor * moment;
+  // The sensor also carries the probe: its weight is part of what it reads.
+  state_.wrench_true += tool_gravity_.inSensorFrame(sensor.linear());
 
   const board::SensorNoise& sigma = config_.noise;
   const bool noisy = options_.sensor_noise;

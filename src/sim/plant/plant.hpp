@@ -13,6 +13,7 @@
 
 #include "board/board.hpp"
 #include "control/model/joint_friction.hpp"
+#include "drivers/ft/tool_gravity.hpp"
 #include "sim/plant/sensor_noise.hpp"
 #include "sim/plant/tissue_surface.hpp"
 #include "sim/plant/winkler_contact.hpp"
@@ -44,13 +45,14 @@ struct PlantState {
   JointVector q = JointVector::Zero();
   JointVector qdot = JointVector::Zero();
   // F/T reading in the sensor frame (board ft_sensor frame on the flange): force (N), then moment
-  // (Nm) about the sensor origin. It is the wrench the tissue exerts on the probe, i.e. a sensor
-  // whose tool-side gravity and inertia are already compensated (biased out).
+  // (Nm) about the sensor origin: the wrench the tissue exerts on the probe plus the weight of
+  // what the sensor carries (payloads on_ft_sensor). No bias; the slow probe's inertial load is
+  // neglected. The reader tares and compensates (ft::ToolGravityCompensation).
   Vector6 wrench = Vector6::Zero();
   // Truth.
   JointVector q_true = JointVector::Zero();
   JointVector qdot_true = JointVector::Zero();
-  Vector6 wrench_true = Vector6::Zero();
+  Vector6 wrench_true = Vector6::Zero();                        // the reading without noise
   Eigen::Isometry3d flange = Eigen::Isometry3d::Identity();     // in the world (= base) frame
   Eigen::Isometry3d probe_tcp = Eigen::Isometry3d::Identity();  // in the world frame
   ContactWrench contact;                                        // world frame, about the TCP
@@ -109,6 +111,7 @@ class Plant {
   Eigen::Isometry3d sensor_on_flange_ = Eigen::Isometry3d::Identity();
   JointVector torque_max_ = JointVector::Zero();  // 0: no saturation
   WinklerContact contact_model_;
+  ft::ToolGravity tool_gravity_;  // the probe's weight, in every F/T reading
   TissueSurface* tissue_ = nullptr;
   bool brakes_ = false;
   SensorNoise noise_;

@@ -81,7 +81,8 @@ ClosedLoopRig::ClosedLoopRig(const RigOptions& options)
       robot_(model::buildModel(board_)),
       controller_model_(controller::makeControllerModel(board_, robot_)),
       safety_model_(safety::makeSafetyModel(board_, robot_)),
-      setpoints_(controller::setpointLimitsFromBoard(board_)) {
+      setpoints_(controller::setpointLimitsFromBoard(board_)),
+      tool_gravity_(ft::ToolGravity(board_)) {
   controller::initControllerData(controller_model_, controller_data_);
   safety::initSafetyData(safety_model_, safety_data_);
   ft_frame_ = model::frameIndex(robot_, "ft_sensor");
@@ -156,7 +157,14 @@ void ClosedLoopRig::controlCycle(const sim::LoopSample& sample, sim::LoopCommand
   safety_input.qdot = sample.qdot;
   safety_input.tau_command = output.tau;
   safety_input.ft_valid = true;
-  safety_input.force = sensor.rotation * sample.wrench.head<3>();
+  // As ius-control does: tare on the first sample (at rest, out of contact), then remove the
+  // probe weight's change with the orientation.
+  if (!tared_) {
+    tare_ = sample.wrench;
+    tared_ = true;
+  }
+  const ft::Wrench contact = tool_gravity_.apply(sample.wrench - tare_, sensor.rotation);
+  safety_input.force = sensor.rotation * contact.head<3>();
   safety_input.surface_point = &point_;
   safety_input.surface_mode = true;
   safety_input.stamps = {sample.time_s, sample.time_s, sample.time_s, sample.time_s, sample.time_s};

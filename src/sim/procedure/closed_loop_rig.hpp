@@ -12,6 +12,7 @@
 #include "control/safety/safety_monitor.hpp"
 #include "control/surface/closest_point.hpp"
 #include "control/surface/surface_model.hpp"
+#include "drivers/ft/tool_gravity.hpp"
 #include "sim/lockstep/lockstep_loop.hpp"
 #include "sim/plant/mesh_tissue.hpp"
 #include "sim/plant/plant.hpp"
@@ -75,6 +76,9 @@ class ClosedLoopRig {
   std::unique_ptr<sim::LockstepLoop> loop_;
   controller::SetpointGenerator setpoints_;
   model::FrameIndex ft_frame_ = -1;
+  ft::ToolGravityCompensation tool_gravity_;
+  ft::Wrench tare_ = ft::Wrench::Zero();
+  bool tared_ = false;
   Eigen::Vector4d start_ = Eigen::Vector4d::Zero();
 };
 
