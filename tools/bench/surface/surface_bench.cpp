@@ -71,7 +71,7 @@ IUS_BENCH(surface_query_vs_fcl) {
   std::fprintf(stderr, "# ingest: normals+edges %.0f ms, chart %.0f ms, bvh %.0f ms\n",
                model->build_timings.normals_ms, model->build_timings.chart_ms,
                model->build_timings.bvh_ms);
-  std::fprintf(stderr, "# ingest thread CPU: chart %.0f ms, bvh %.0f ms (in parallel)\n",
+  std::fprintf(stderr, "# ingest thread CPU: normals+chart %.0f ms, bvh %.0f ms (in parallel)\n",
                model->build_timings.chart_cpu_ms, model->build_timings.bvh_cpu_ms);
   std::fprintf(stderr, "# chart iterations %d, flipped %d, bvh depth %d\n", model->chart.iterations,
                model->chart.flipped_triangles, model->bvh_depth);
