@@ -6,9 +6,12 @@
 #include <cstdio>
 #include <vector>
 
+#include <sys/mman.h>
+
 #include "bench/bench_registry.hpp"
 #include "control/controller/controller.hpp"
 #include "control/model/model_builder.hpp"
+#include "control/runtime/rt_thread.hpp"
 #include "control/safety/safety_monitor.hpp"
 #include "control/surface/board_build_params.hpp"
 #include "control/surface/closest_point.hpp"
@@ -61,44 +64,57 @@ IUS_BENCH(control_step) {
   std::vector<double> ns;
   ns.reserve(cycles);
   std::size_t allocations = 0;
-  for (int cycle = 0; cycle < cycles; ++cycle) {
-    // A slow sweep: +-0.1 rad on joints 1 and 3 moves the TCP across the dome's folds.
-    const double t = cycle * cm.period_s;
-    ius::model::JointVector q = cm.posture;
-    q(0) += 0.1 * std::sin(0.7 * t);
-    q(2) += 0.05 * std::sin(1.3 * t);
-    q(3) += 0.05 * std::sin(0.9 * t);
-    ius::model::JointVector qdot = ius::model::JointVector::Zero();
-    qdot(0) = 0.07 * std::cos(0.7 * t);
+  // On the thread the step runs on in ius-control: SCHED_FIFO at the board's priority on its
+  // CPU, memory locked (each refused setting is a warning, and the figures say so).
+  const std::string lock_warning = ius::runtime::lockProcessMemory();
+  if (!lock_warning.empty()) std::fprintf(stderr, "# control_step: %s\n", lock_warning.c_str());
+  ius::runtime::RtThreadConfig rt;
+  rt.name = "ius-bench-step";
+  rt.cpu = context.board.control.rt_cpu;
+  rt.priority = context.board.control.rt_priority;
+  ius::runtime::RtThread thread(rt, [&] {
+    for (int cycle = 0; cycle < cycles; ++cycle) {
+      // A slow sweep: +-0.1 rad on joints 1 and 3 moves the TCP across the dome's folds.
+      const double t = cycle * cm.period_s;
+      ius::model::JointVector q = cm.posture;
+      q(0) += 0.1 * std::sin(0.7 * t);
+      q(2) += 0.05 * std::sin(1.3 * t);
+      q(3) += 0.05 * std::sin(0.9 * t);
+      ius::model::JointVector qdot = ius::model::JointVector::Zero();
+      qdot(0) = 0.07 * std::cos(0.7 * t);
 
-    ius::testing::AllocationCounter counter;
-    const auto start = Clock::now();
-    ius::controller::updateKinematics(cm, cd, q);
-    ius::surface::closestPoint(*surface.model, scratch, cd.tcp_pose.translation, point);
-    input.q = q;
-    input.qdot = qdot;
-    input.surface_point = &point;
-    input.surface.position << point.s, 0.002;
-    ius::controller::controllerStep(cm, cd, input, output);
-    safety_input.cycle = cycle;
-    safety_input.time_s = t;
-    safety_input.stamps = {t, t, t, t, t};
-    safety_input.q = q;
-    safety_input.qdot = qdot;
-    safety_input.tau_command = output.tau;
-    safety_input.ft_valid = true;
-    safety_input.force = Eigen::Vector3d(0, 0, 0.5);
-    safety_input.surface_point = &point;
-    safety_input.surface_mode = true;
-    ius::safety::safetyStep(sm, sd, safety_input, safety_output);
-    const auto end = Clock::now();
-    allocations += counter.count();
-    ius::bench::doNotOptimize(safety_output.tau);
-    ns.push_back(static_cast<double>(
-        std::chrono::duration_cast<std::chrono::nanoseconds>(end - start).count()));
-    // The bench measures cost, not safety: keep the monitor from latching a stop.
-    if (sd.state != ius::safety::SafetyState::kNormal) ius::safety::safetyReset(sd, cycle);
-  }
+      ius::testing::AllocationCounter counter;
+      const auto start = Clock::now();
+      ius::controller::updateKinematics(cm, cd, q);
+      ius::surface::closestPoint(*surface.model, scratch, cd.tcp_pose.translation, point);
+      input.q = q;
+      input.qdot = qdot;
+      input.surface_point = &point;
+      input.surface.position << point.s, 0.002;
+      ius::controller::controllerStep(cm, cd, input, output);
+      safety_input.cycle = cycle;
+      safety_input.time_s = t;
+      safety_input.stamps = {t, t, t, t, t};
+      safety_input.q = q;
+      safety_input.qdot = qdot;
+      safety_input.tau_command = output.tau;
+      safety_input.ft_valid = true;
+      safety_input.force = Eigen::Vector3d(0, 0, 0.5);
+      safety_input.surface_point = &point;
+      safety_input.surface_mode = true;
+      ius::safety::safetyStep(sm, sd, safety_input, safety_output);
+      const auto end = Clock::now();
+      allocations += counter.count();
+      ius::bench::doNotOptimize(safety_output.tau);
+      ns.push_back(static_cast<double>(
+          std::chrono::duration_cast<std::chrono::nanoseconds>(end - start).count()));
+      // The bench measures cost, not safety: keep the monitor from latching a stop.
+      if (sd.state != ius::safety::SafetyState::kNormal) ius::safety::safetyReset(sd, cycle);
+    }
+  });
+  thread.join();
+  ius::runtime::printRtWarnings(thread.report());
+  ::munlockall();
   ius::bench::report("control_step_ns_median", ius::bench::median(ns), "ns");
   ius::bench::report("control_step_ns_p999", ius::bench::percentile(ns, 0.999), "ns");
   ius::bench::report("control_step_allocs", static_cast<double>(allocations), "count");
