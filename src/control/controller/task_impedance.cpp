@@ -5,6 +5,23 @@
 
 namespace ius::controller {
 
+bool TaskImpedance::finishByPerturbation(const Matrix6& v) {
+  // u'_q = u_q + sum_p u_p a_pq / (a_qq - a_pp): needs every gap far wider than its coupling.
+  Matrix6 correction = Matrix6::Identity();
+  for (int p = 0; p < kTaskDim; ++p) {
+    for (int q = p + 1; q < kTaskDim; ++q) {
+      const double coupling = rotated_(p, q);
+      const double gap = rotated_(q, q) - rotated_(p, p);
+      if (!(std::abs(coupling) <= 1e-6 * std::abs(gap))) return false;
+      correction(p, q) = coupling / gap;
+      correction(q, p) = -correction(p, q);
+    }
+  }
+  vectors_.noalias() = v * correction;
+  values_ = rotated_.diagonal();
+  return true;
+}
+
 bool TaskImpedance::jacobiFromWarmStart(const Matrix6& b) {
   rotated_.noalias() = vectors_.transpose() * b * vectors_;
   const double scale = rotated_.norm();
@@ -19,6 +36,13 @@ bool TaskImpedance::jacobiFromWarmStart(const Matrix6& b) {
     if (std::sqrt(off) <= tolerance) {
       vectors_ = v;
       values_ = rotated_.diagonal();
+      last_sweeps_ = sweep;
+      return true;
+    }
+    // Nearly diagonal and well separated: first-order perturbation finishes the job (its error
+    // is (off / gap)^2, far below the rounding of the products) for the price of 15 divisions
+    // instead of another sweep of square roots.
+    if (std::sqrt(off) <= 1e-6 * scale && finishByPerturbation(v)) {
       last_sweeps_ = sweep;
       return true;
     }
