@@ -186,19 +186,25 @@ int main(int argc, char** argv) {
     std::printf("  contact at d_d = -1 mm, hold 0.5 s, raster 2 x 20 mm at 10 mm/s\n\n");
     std::printf("%-8s %10s %12s %14s %14s %10s %9s %8s\n", "phantom", "hold [N]", "|d-d_d| [mm]",
                 "align RMS [deg]", "max dtau [Nm]", "peak [N]", "path [mm]", "safety");
-    bool plane_ok = false;
+    // The control-core issue's bounds: |d - d_d| RMS <= 0.5 mm, alignment <= 2 deg RMS, no
+    // safety intervention, and on the dome no one-cycle torque step above twice the plane's.
+    bool within = true;
+    double plane_torque_step = 0.0;
     for (Phantom phantom : {Phantom::kPlane, Phantom::kDome}) {
       const Figures f = contactAndScan(phantom, board_dir);
       std::printf("%-8s %10.3f %12.3f %14.3f %14.3f %10.3f %9.1f %8d\n",
                   ius::procedure::toString(phantom), f.hold_force_n, f.d_error_rms_mm,
                   f.alignment_rms_deg, f.max_torque_step_nm, f.peak_force_n, f.path_mm,
                   f.safety_events);
-      if (phantom == Phantom::kPlane) {
-        plane_ok = f.safety_events == 0 && f.d_error_rms_mm <= 0.5 && f.alignment_rms_deg <= 2.0;
-      }
+      within =
+          within && f.safety_events == 0 && f.d_error_rms_mm <= 0.5 && f.alignment_rms_deg <= 2.0;
+      if (phantom == Phantom::kPlane) plane_torque_step = f.max_torque_step_nm;
+      if (phantom == Phantom::kDome)
+        within = within && f.max_torque_step_nm <= 2.0 * plane_torque_step;
     }
     std::printf("\n'safety' counts cycles in which the monitor overrode the controller.\n");
-    std::printf("plane scan %s\n", plane_ok ? "within the issue's bounds" : "OUT of bounds");
+    std::printf("plane and dome scans %s\n",
+                within ? "within the issue's bounds" : "OUT of bounds");
     return overTheBuses(board_dir, sim_bin, control_bin) ? 0 : 1;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "ius-demo: %s\n", error.what());
