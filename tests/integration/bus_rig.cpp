@@ -89,16 +89,8 @@ bool BusRig::startup(int max_ms) {
 
 void BusRig::controlSide() {
   const bool ok = io_->read(state_);
-  apps::CoreInput in;
-  in.cycle = cycle_;
-  in.time_s = static_cast<double>(clock_.nowNs()) * 1e-9;
-  in.state = &state_;
-  in.joints_ok = ok;
-  in.ft_valid = io_->ftValid();
-  in.joints_stamp_s = io_->jointsStampS();
-  in.joints_newest_stamp_s = io_->jointsNewestStampS();
-  in.ft_stamp_s = io_->ftStampS();
-  core_->step(in, output_);
+  // The same input as ControlLoop builds (the I/O's clock is the rig's shared clock).
+  core_->step(apps::coreInputFromIo(*io_, state_, ok, cycle_), output_);
   if (!output_.torque_enabled) io_->disableTorque();
   io_->sendTorque(output_.tau);
 }

@@ -1,5 +1,7 @@
 #include "apps/control/control_core.hpp"
 
+#include "apps/control/control_loop.hpp"
+
 #include <cmath>
 
 #include "control/model/model_builder.hpp"
@@ -7,6 +9,20 @@
 namespace ius::apps {
 
 using runtime::CommandType;
+
+CoreInput coreInputFromIo(const RobotIo& io, const ipc::RobotStateSample& state, bool joints_ok,
+                          std::int64_t cycle) noexcept {
+  CoreInput in;
+  in.cycle = cycle;
+  in.time_s = io.nowS();
+  in.state = &state;
+  in.joints_ok = joints_ok;
+  in.ft_valid = io.ftValid();
+  in.joints_stamp_s = io.jointsStampS();
+  in.joints_newest_stamp_s = io.jointsNewestStampS();
+  in.ft_stamp_s = io.ftStampS();
+  return in;
+}
 
 ControlCore::ControlCore(const board::Board& board, surface::SurfaceSlot* slot)
     : robot_(model::buildModel(board)),

@@ -31,6 +31,13 @@ struct CoreInput {
   bool overrun = false;  // the previous cycle missed its budget
 };
 
+class RobotIo;
+
+// The cycle's input from what `io` just read into `state` (read() returned joints_ok): times
+// and stamps on the I/O's clock. The caller sets `overrun`. RT-safe.
+CoreInput coreInputFromIo(const RobotIo& io, const ipc::RobotStateSample& state, bool joints_ok,
+                          std::int64_t cycle) noexcept;
+
 struct CoreOutput {
   std::array<double, 7> tau{};
   bool torque_enabled = true;

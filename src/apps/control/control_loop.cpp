@@ -58,15 +58,7 @@ void ControlLoop::run() noexcept {
     // WIRING: controller::controllerStep(model, data, input, output) with the mode set by the
     // commands; tau_ = output.tau. Without the controller attached the torque stays zero.
     if (core_ != nullptr && io_ != nullptr) {
-      CoreInput in;
-      in.cycle = static_cast<std::int64_t>(tick.cycle);
-      in.time_s = io_->nowS();
-      in.state = &state_;
-      in.joints_ok = io_ok;
-      in.ft_valid = io_->ftValid();
-      in.joints_stamp_s = io_->jointsStampS();
-      in.joints_newest_stamp_s = io_->jointsNewestStampS();
-      in.ft_stamp_s = io_->ftStampS();
+      CoreInput in = coreInputFromIo(*io_, state_, io_ok, static_cast<std::int64_t>(tick.cycle));
       const std::uint64_t overruns = stats_.overruns();
       in.overrun = overruns != overruns_seen_;
       overruns_seen_ = overruns;
