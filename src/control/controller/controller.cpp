@@ -232,12 +232,11 @@ StepStatus controllerStep(const ControllerModel& model, ControllerData& data,
       if (model.orientation_jacobian == board::OrientationJacobian::kDecoupled) {
         task_rate_desired.tail<3>() = data.coordinates.eps_rate * data.turn_rate_filtered;
       }
-      data.qdot_desired.noalias() =
-          data.mass_inverse * (data.scratch_jt_lambda_desired.noalias() =
-                                   j.transpose() * (data.task_inertia * task_rate_desired));
+      data.scratch_jt_lambda.noalias() = j.transpose() * data.task_inertia;
+      const JointVector task_rate_torque = data.scratch_jt_lambda * task_rate_desired;
+      data.qdot_desired.noalias() = data.mass_inverse * task_rate_torque;
 
       // N = I - J^T Lambda J M^-1: the posture torque does not disturb the task dynamics.
-      data.scratch_jt_lambda.noalias() = j.transpose() * data.task_inertia;
       data.nullspace_projector.setIdentity();
       data.nullspace_projector.noalias() -= data.scratch_jt_lambda * (j * data.mass_inverse);
       const JointVector posture_torque = model.nullspace_stiffness * (model.posture - input.q) -

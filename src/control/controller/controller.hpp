@@ -144,7 +144,6 @@ struct ControllerData {
   JointVector tau_nullspace = JointVector::Zero();
   JointVector tau_friction = JointVector::Zero();  // the feed-forward added this cycle
   JointVector qdot_desired = JointVector::Zero();  // from the setpoint; drives tau_friction
-  JointVector scratch_jt_lambda_desired = JointVector::Zero();
   JointVector tau_previous = JointVector::Zero();
   bool has_previous = false;
 
