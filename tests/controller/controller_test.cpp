@@ -116,9 +116,9 @@ TEST_CASE("the null-space torque causes no task-space acceleration (dynamic cons
   ControllerOutput out;
   REQUIRE(controllerStep(cm, data, input, out) == StepStatus::kOk);
   REQUIRE(data.tau_nullspace.norm() > 0.1);
-  const Vector6 task_acceleration =
-      data.coordinates.jacobian * (data.mass_inverse * data.tau_nullspace);
-  CHECK(task_acceleration.norm() < 1e-9 * (data.mass_inverse * data.tau_nullspace).norm() + 1e-12);
+  const JointVector joint_acceleration = data.robot.mass_factor.solve(data.tau_nullspace);
+  const Vector6 task_acceleration = data.coordinates.jacobian * joint_acceleration;
+  CHECK(task_acceleration.norm() < 1e-9 * joint_acceleration.norm() + 1e-12);
 }
 
 TEST_CASE("near and at singular configurations the torques stay finite and bounded") {

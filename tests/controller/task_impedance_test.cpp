@@ -16,6 +16,7 @@ namespace {
 struct Problem {
   TaskJacobian jacobian;
   JointMatrix mass_inverse;
+  Matrix6 mobility() const { return jacobian * mass_inverse * jacobian.transpose(); }
 };
 
 Problem randomProblem(std::mt19937& rng) {
@@ -32,7 +33,7 @@ Problem randomProblem(std::mt19937& rng) {
 
 void reference(const Problem& p, const Vector6& k, double xi, Matrix6& inertia, Matrix6& damping) {
   TaskInertia ti;
-  ti.compute(p.jacobian, p.mass_inverse, 1e-12, inertia);
+  ti.compute(p.mobility(), 1e-12, inertia);
   DoubleDiagonalisation<kTaskDim> dd;
   const Matrix6 stiffness = k.asDiagonal();
   REQUIRE(dd.compute(stiffness, inertia, xi, damping));
@@ -49,8 +50,7 @@ TEST_CASE("one eigenproblem gives the Lambda and D of double diagonalisation") {
     const Problem p = randomProblem(rng);
     Matrix6 inertia, damping, inertia_ref, damping_ref;
     solver.forgetWarmStart();
-    REQUIRE(solver.compute(p.jacobian, p.mass_inverse, kStiffness, 0.8, 1e-12, inertia, damping) ==
-            0);
+    REQUIRE(solver.compute(p.mobility(), kStiffness, 0.8, 1e-12, inertia, damping) == 0);
     CHECK(solver.lastWasCold());
     reference(p, kStiffness, 0.8, inertia_ref, damping_ref);
     CHECK((inertia - inertia_ref).norm() <= 1e-8 * inertia_ref.norm());
@@ -64,13 +64,13 @@ TEST_CASE("warm-started from the last cycle, a few Jacobi sweeps reach the same 
   Problem p = randomProblem(rng);
   TaskImpedance solver;
   Matrix6 inertia, damping, inertia_ref, damping_ref;
-  solver.compute(p.jacobian, p.mass_inverse, kStiffness, 0.7, 1e-12, inertia, damping);
+  solver.compute(p.mobility(), kStiffness, 0.7, 1e-12, inertia, damping);
   int warm = 0;
   for (int cycle = 0; cycle < 2000; ++cycle) {
     // A slowly drifting J, as between 1 kHz cycles.
     for (int i = 0; i < kTaskDim; ++i)
       for (int j = 0; j < kDof; ++j) p.jacobian(i, j) += step(rng);
-    solver.compute(p.jacobian, p.mass_inverse, kStiffness, 0.7, 1e-12, inertia, damping);
+    solver.compute(p.mobility(), kStiffness, 0.7, 1e-12, inertia, damping);
     warm += !solver.lastWasCold();
     if (!solver.lastWasCold()) CHECK(solver.lastSweeps() <= TaskImpedance::kMaxSweeps);
     reference(p, kStiffness, 0.7, inertia_ref, damping_ref);
@@ -87,9 +87,8 @@ TEST_CASE("task impedance: near rank loss Lambda and D stay bounded; no allocati
   TaskImpedance solver;
   Matrix6 inertia, damping;
   int floored = 0;
-  const std::size_t allocations = ius::testing::countAllocations([&] {
-    floored = solver.compute(p.jacobian, p.mass_inverse, kStiffness, 0.8, 1e-3, inertia, damping);
-  });
+  const std::size_t allocations = ius::testing::countAllocations(
+      [&] { floored = solver.compute(p.mobility(), kStiffness, 0.8, 1e-3, inertia, damping); });
   CHECK(allocations == 0);
   CHECK(floored == 1);
   CHECK(inertia.allFinite());

@@ -114,10 +114,6 @@ void updateKinematics(const ControllerModel& model, ControllerData& data, const 
   model::computeGravity(model.robot, data.robot);
   model::computeMassMatrix(model.robot, data.robot);
   data.mass_ok = model::factorizeMassMatrix(data.robot);
-  if (data.mass_ok) {
-    data.mass_inverse.setIdentity();
-    data.robot.mass_factor.solveInPlace(data.mass_inverse);
-  }
   data.kinematics_valid = true;
 }
 
@@ -186,14 +182,19 @@ StepStatus controllerStep(const ControllerModel& model, ControllerData& data,
       const TaskJacobian& j = model.orientation_jacobian == board::OrientationJacobian::kExact
                                   ? data.coordinates.jacobian
                                   : data.coordinates.jacobian_decoupled;
+      data.whitened_jt = j.transpose();
+      model::solveMassLowerInPlace(data.robot, data.whitened_jt);
+      data.mobility.noalias() = data.whitened_jt.transpose() * data.whitened_jt;
+      data.minv_jt = data.whitened_jt;
+      model::solveMassUpperInPlace(data.robot, data.minv_jt);
       if (model.surface_stiffness.minCoeff() > 0.0) {
         output.singular_directions = data.task_impedance_solver.compute(
-            j, data.mass_inverse, model.surface_stiffness, model.surface_damping_ratio,
+            data.mobility, model.surface_stiffness, model.surface_damping_ratio,
             model.mobility_floor, data.task_inertia, data.task_damping);
       } else {
         // A direction without stiffness has no modal frequency: two solvers instead of one.
         output.singular_directions = data.task_inertia_solver.compute(
-            j, data.mass_inverse, model.mobility_floor, data.task_inertia);
+            data.mobility, model.mobility_floor, data.task_inertia);
         if (!data.task_damping_solver.compute(data.task_stiffness, data.task_inertia,
                                               model.surface_damping_ratio, data.task_damping)) {
           data.task_damping.setZero();
@@ -232,16 +233,17 @@ StepStatus controllerStep(const ControllerModel& model, ControllerData& data,
       if (model.orientation_jacobian == board::OrientationJacobian::kDecoupled) {
         task_rate_desired.tail<3>() = data.coordinates.eps_rate * data.turn_rate_filtered;
       }
-      data.scratch_jt_lambda.noalias() = j.transpose() * data.task_inertia;
-      const JointVector task_rate_torque = data.scratch_jt_lambda * task_rate_desired;
-      data.qdot_desired.noalias() = data.mass_inverse * task_rate_torque;
+      const Vector6 task_momentum_desired = data.task_inertia * task_rate_desired;
+      data.qdot_desired.noalias() = data.minv_jt * task_momentum_desired;
 
-      // N = I - J^T Lambda J M^-1: the posture torque does not disturb the task dynamics.
-      data.nullspace_projector.setIdentity();
-      data.nullspace_projector.noalias() -= data.scratch_jt_lambda * (j * data.mass_inverse);
+      // N tau_0 = tau_0 - J^T Lambda J M^-1 tau_0: the posture torque does not disturb the task
+      // dynamics. Applied as matrix-vector products, without forming N.
       const JointVector posture_torque = model.nullspace_stiffness * (model.posture - input.q) -
                                          model.nullspace_damping * input.qdot;
-      data.tau_nullspace.noalias() = data.nullspace_projector * posture_torque;
+      const Vector6 task_acceleration_of_posture = data.minv_jt.transpose() * posture_torque;
+      const Vector6 task_force_of_posture = data.task_inertia * task_acceleration_of_posture;
+      data.tau_nullspace = posture_torque;
+      data.tau_nullspace.noalias() -= j.transpose() * task_force_of_posture;
       tau = data.tau_task + data.tau_nullspace + data.robot.gravity_torque;
       break;
     }

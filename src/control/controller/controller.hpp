@@ -3,7 +3,7 @@
 // start-up), a preallocated ControllerData, and controllerStep(), which allocates nothing.
 //
 // One cycle:
-//   updateKinematics(model, data, q);              // FK, TCP pose and Jacobian, g, M, M^-1
+//   updateKinematics(model, data, q);              // FK, TCP pose and Jacobian, g, M = L L^T
 //   closestPoint(surface, scratch, data.tcp_pose.translation, point);   // the caller's query
 //   controllerStep(model, data, input, output);     // rho, J_rho, the law, the torque limits
 // controllerStep recomputes the kinematics itself when they were computed for another q.
@@ -16,6 +16,7 @@
 #include "control/controller/surface_coordinates.hpp"
 #include "control/controller/task_impedance.hpp"
 #include "control/controller/task_inertia.hpp"
+#include "control/model/mass_factor_solve.hpp"
 #include "control/model/model.hpp"
 #include "control/surface/surface_point.hpp"
 
@@ -127,7 +128,6 @@ struct ControllerData {
   bool mass_ok = false;
   model::Transform tcp_pose;
   model::Jacobian tcp_jacobian = model::Jacobian::Zero();
-  JointMatrix mass_inverse = JointMatrix::Zero();
 
   SurfaceCoordinates coordinates;
   Vector6 rho_dot = Vector6::Zero();
@@ -139,7 +139,11 @@ struct ControllerData {
   Matrix6 task_damping = Matrix6::Zero();  // D_rho
   JointMatrix joint_stiffness = JointMatrix::Zero();
   JointMatrix joint_damping = JointMatrix::Zero();
-  JointMatrix nullspace_projector = JointMatrix::Zero();  // N = I - J^T Lambda J M^-1
+  // J M^-1 J^T = X^T X with X = L^-1 J^T (M = L L^T): symmetric by construction, and M^-1 J^T =
+  // L^-T X serves the projector and the desired joint velocity without forming M^-1.
+  model::JointRows<kTaskDim> whitened_jt = model::JointRows<kTaskDim>::Zero();  // X
+  model::JointRows<kTaskDim> minv_jt = model::JointRows<kTaskDim>::Zero();      // M^-1 J^T
+  Matrix6 mobility = Matrix6::Zero();                                           // J M^-1 J^T
   JointVector tau_task = JointVector::Zero();
   JointVector tau_nullspace = JointVector::Zero();
   JointVector tau_friction = JointVector::Zero();  // the feed-forward added this cycle
@@ -151,13 +155,12 @@ struct ControllerData {
   TaskInertia task_inertia_solver;
   DoubleDiagonalisation<kTaskDim> task_damping_solver;
   DoubleDiagonalisation<kDof> joint_damping_solver;
-  TaskJacobianTranspose scratch_jt_lambda = TaskJacobianTranspose::Zero();
 };
 
 // Sets up data for the model (diagonal stiffness matrices). Start-up only.
 void initControllerData(const ControllerModel& model, ControllerData& data);
 
-// FK, TCP pose and Jacobian, g, M and M^-1 for q.
+// FK, TCP pose and Jacobian, g, M and its Cholesky factor for q.
 void updateKinematics(const ControllerModel& model, ControllerData& data, const JointVector& q);
 
 // The law for one cycle. Never allocates or throws.

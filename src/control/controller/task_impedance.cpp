@@ -22,6 +22,60 @@ bool TaskImpedance::finishByPerturbation(const Matrix6& v) {
   return true;
 }
 
+void TaskImpedance::sweepInParallelOrder(Matrix6& v) {
+  // The 15 pairs of a cyclic sweep in five rounds of three disjoint pairs (a round-robin
+  // tournament). Rotations of disjoint pairs commute and do not touch each other's entries, so the
+  // three angles of a round come from the same matrix and their divide and square-root chains run
+  // side by side instead of one after another.
+  static constexpr int kRounds = 5;
+  static constexpr int kPairsPerRound = kTaskDim / 2;
+  static constexpr int kPairs[kRounds][kPairsPerRound][2] = {{{0, 1}, {2, 3}, {4, 5}},
+                                                             {{0, 2}, {1, 4}, {3, 5}},
+                                                             {{0, 3}, {1, 5}, {2, 4}},
+                                                             {{0, 4}, {1, 3}, {2, 5}},
+                                                             {{0, 5}, {1, 2}, {3, 4}}};
+  for (const auto& round : kPairs) {
+    double cosines[kPairsPerRound];
+    double sines[kPairsPerRound];
+    for (int r = 0; r < kPairsPerRound; ++r) {
+      const int p = round[r][0], q = round[r][1];
+      const double apq = rotated_(p, q);
+      if (std::abs(apq) <= 1e-300) {
+        cosines[r] = 1.0;
+        sines[r] = 0.0;
+        continue;
+      }
+      // The rotation in the (p, q) plane that zeroes a_pq (Numerical Recipes' convention).
+      const double theta = (rotated_(q, q) - rotated_(p, p)) / (2.0 * apq);
+      const double t =
+          (theta >= 0.0 ? 1.0 : -1.0) / (std::abs(theta) + std::sqrt(theta * theta + 1.0));
+      cosines[r] = 1.0 / std::sqrt(t * t + 1.0);
+      sines[r] = t * cosines[r];
+    }
+    for (int r = 0; r < kPairsPerRound; ++r) {
+      const int p = round[r][0], q = round[r][1];
+      const double c = cosines[r], s = sines[r];
+      for (int k = 0; k < kTaskDim; ++k) {
+        const double a = rotated_(k, p), b = rotated_(k, q);
+        rotated_(k, p) = c * a - s * b;
+        rotated_(k, q) = s * a + c * b;
+        const double va = v(k, p), vb = v(k, q);
+        v(k, p) = c * va - s * vb;
+        v(k, q) = s * va + c * vb;
+      }
+    }
+    for (int r = 0; r < kPairsPerRound; ++r) {
+      const int p = round[r][0], q = round[r][1];
+      const double c = cosines[r], s = sines[r];
+      for (int k = 0; k < kTaskDim; ++k) {
+        const double a = rotated_(p, k), b = rotated_(q, k);
+        rotated_(p, k) = c * a - s * b;
+        rotated_(q, k) = s * a + c * b;
+      }
+    }
+  }
+}
+
 bool TaskImpedance::jacobiFromWarmStart(const Matrix6& b) {
   rotated_.noalias() = vectors_.transpose() * b * vectors_;
   const double scale = rotated_.norm();
@@ -47,44 +101,15 @@ bool TaskImpedance::jacobiFromWarmStart(const Matrix6& b) {
       return true;
     }
     if (sweep == kMaxSweeps) break;
-    for (int p = 0; p < kTaskDim - 1; ++p) {
-      for (int q = p + 1; q < kTaskDim; ++q) {
-        const double apq = rotated_(p, q);
-        if (std::abs(apq) <= 1e-300) continue;
-        // The rotation in the (p, q) plane that zeroes a_pq (Numerical Recipes' convention).
-        const double theta = (rotated_(q, q) - rotated_(p, p)) / (2.0 * apq);
-        const double t =
-            (theta >= 0.0 ? 1.0 : -1.0) / (std::abs(theta) + std::sqrt(theta * theta + 1.0));
-        const double c = 1.0 / std::sqrt(t * t + 1.0);
-        const double s = t * c;
-        for (int k = 0; k < kTaskDim; ++k) {
-          const double a = rotated_(k, p), bq = rotated_(k, q);
-          rotated_(k, p) = c * a - s * bq;
-          rotated_(k, q) = s * a + c * bq;
-        }
-        for (int k = 0; k < kTaskDim; ++k) {
-          const double a = rotated_(p, k), bq = rotated_(q, k);
-          rotated_(p, k) = c * a - s * bq;
-          rotated_(q, k) = s * a + c * bq;
-        }
-        for (int k = 0; k < kTaskDim; ++k) {
-          const double a = v(k, p), bq = v(k, q);
-          v(k, p) = c * a - s * bq;
-          v(k, q) = s * a + c * bq;
-        }
-      }
-    }
+    sweepInParallelOrder(v);
   }
   return false;
 }
 
-int TaskImpedance::compute(const TaskJacobian& jacobian, const JointMatrix& mass_inverse,
-                           const Vector6& stiffness, double damping_ratio, double mobility_floor,
-                           Matrix6& inertia, Matrix6& damping) {
-  minv_jt_.noalias() = mass_inverse * jacobian.transpose();
-  mobility_.noalias() = jacobian * minv_jt_;
+int TaskImpedance::compute(const Matrix6& mobility, const Vector6& stiffness, double damping_ratio,
+                           double mobility_floor, Matrix6& inertia, Matrix6& damping) {
   const Vector6 k_sqrt = stiffness.cwiseSqrt();
-  b_ = k_sqrt.asDiagonal() * mobility_ * k_sqrt.asDiagonal();
+  b_ = k_sqrt.asDiagonal() * mobility * k_sqrt.asDiagonal();
 
   last_cold_ = !(warm_ && jacobiFromWarmStart(b_));
   if (last_cold_) {

@@ -11,9 +11,9 @@
 // eigenproblem instead of two plus a Cholesky factor. B changes little between 1 kHz cycles, so
 // the eigenvectors of the last cycle nearly diagonalise it: a cyclic Jacobi sweep from them, then
 // a first-order perturbation step (or more sweeps where modes are close), converges to machine
-// precision, and only when it does not (a jump, the first cycle) is Eigen's full solver run. Near a singularity the modes whose W^2 falls below
-// mobility_floor * min(K) are raised to it, so Lambda and D stay bounded.
-// Fixed-size, no allocation.
+// precision, and only when it does not (a jump, the first cycle) is Eigen's full solver run. Near a
+// singularity the modes whose W^2 falls below mobility_floor * min(K) are raised to it, so Lambda
+// and D stay bounded. Fixed-size, no allocation.
 #include <Eigen/Eigenvalues>
 
 #include "control/controller/controller_types.hpp"
@@ -24,9 +24,9 @@ class TaskImpedance {
  public:
   // stiffness: the diagonal of K, every entry > 0 (the caller falls back to the two-solver path
   // otherwise). Returns the number of modes raised to the floor.
-  int compute(const TaskJacobian& jacobian, const JointMatrix& mass_inverse,
-              const Vector6& stiffness, double damping_ratio, double mobility_floor,
-              Matrix6& inertia, Matrix6& damping);
+  // mobility: A = J M^-1 J^T (symmetric positive semi-definite).
+  int compute(const Matrix6& mobility, const Vector6& stiffness, double damping_ratio,
+              double mobility_floor, Matrix6& inertia, Matrix6& damping);
 
   // How the last compute solved the eigenproblem.
   int lastSweeps() const { return last_sweeps_; }  // Jacobi sweeps from the warm start
@@ -38,10 +38,9 @@ class TaskImpedance {
  private:
   bool jacobiFromWarmStart(const Matrix6& b);
   bool finishByPerturbation(const Matrix6& v);
+  void sweepInParallelOrder(Matrix6& v);
 
   Eigen::SelfAdjointEigenSolver<Matrix6> solver_{kTaskDim};
-  TaskJacobianTranspose minv_jt_ = TaskJacobianTranspose::Zero();
-  Matrix6 mobility_ = Matrix6::Zero();
   Matrix6 b_ = Matrix6::Zero();
   Matrix6 rotated_ = Matrix6::Zero();
   Matrix6 vectors_ = Matrix6::Identity();  // U, the tracked eigenvectors

@@ -2,11 +2,8 @@
 
 namespace ius::controller {
 
-int TaskInertia::compute(const TaskJacobian& jacobian, const JointMatrix& mass_inverse,
-                         double eigen_floor, Matrix6& inertia) {
-  minv_jt_.noalias() = mass_inverse * jacobian.transpose();
-  mobility_.noalias() = jacobian * minv_jt_;
-  solver_.compute(mobility_, Eigen::ComputeEigenvectors);
+int TaskInertia::compute(const Matrix6& mobility, double eigen_floor, Matrix6& inertia) {
+  solver_.compute(mobility, Eigen::ComputeEigenvectors);
   int floored = 0;
   for (int i = 0; i < kTaskDim; ++i) {
     const double value = solver_.eigenvalues()(i);

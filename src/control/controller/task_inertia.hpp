@@ -11,17 +11,14 @@ namespace ius::controller {
 
 class TaskInertia {
  public:
-  // mass_inverse: M^-1. Returns the number of eigenvalues that were raised to the floor.
-  int compute(const TaskJacobian& jacobian, const JointMatrix& mass_inverse, double eigen_floor,
-              Matrix6& inertia);
+  // mobility: A = J M^-1 J^T. Returns the number of eigenvalues that were raised to the floor.
+  int compute(const Matrix6& mobility, double eigen_floor, Matrix6& inertia);
 
   // Smallest eigenvalue of J M^-1 J^T in the last compute (before flooring).
   double smallestMobility() const { return solver_.eigenvalues()(0); }
 
  private:
   Eigen::SelfAdjointEigenSolver<Matrix6> solver_{kTaskDim};
-  Matrix6 mobility_ = Matrix6::Zero();
-  TaskJacobianTranspose minv_jt_ = TaskJacobianTranspose::Zero();
   Vector6 inverse_eigen_ = Vector6::Zero();
 };
 
