@@ -227,6 +227,44 @@ TEST_CASE("the reflex retreat pulls the probe back along the normal, holding ori
   CHECK(out.tau == rig.input.tau_command);
 }
 
+TEST_CASE(
+    "shared kinematics for this q give the monitor's own result; for another q they are ignored") {
+  // Three monitors through the same retreat while the arm moves: one computes its own kinematics,
+  // one is given this cycle's, one is given a stale set (another q).
+  Rig own, shared, stale;
+  model::Data cycle_kinematics;
+  model::Data stale_kinematics;
+  model::forwardKinematics(stale.model.robot, stale_kinematics, testing::homePosture() * 0.5);
+  model::computeGravity(stale.model.robot, stale_kinematics);
+  shared.input.kinematics = &cycle_kinematics;
+  stale.input.kinematics = &stale_kinematics;
+  for (int cycle = 0; cycle < 60; ++cycle) {
+    const double t = cycle * own.model.period_s;
+    JointVector q = testing::homePosture();
+    q(1) += 0.01 * std::sin(5.0 * t);
+    q(3) -= 0.01 * std::sin(4.0 * t);
+    JointVector qdot = JointVector::Zero();
+    qdot(1) = 0.05 * std::cos(5.0 * t);
+    qdot(3) = -0.04 * std::cos(4.0 * t);
+    model::forwardKinematics(shared.model.robot, cycle_kinematics, q);
+    model::computeGravity(shared.model.robot, cycle_kinematics);
+    std::array<SafetyOutput, 3> out;
+    int k = 0;
+    for (Rig* rig : {&own, &shared, &stale}) {
+      rig->input.q = q;
+      rig->input.qdot = qdot;
+      rig->input.force = cycle >= 10 ? Vector3(0, 0, 3.5) : Vector3::Zero();  // retreat at 10
+      out[static_cast<std::size_t>(k++)] = rig->step();
+    }
+    REQUIRE(out[1].tau == out[0].tau);
+    REQUIRE(out[2].tau == out[0].tau);
+    REQUIRE(out[1].state == out[0].state);
+    REQUIRE(shared.data.tcp_pose.translation == own.data.tcp_pose.translation);
+  }
+  CHECK(own.data.state == SafetyState::kRetreat);
+  CHECK(own.data.log.size() == shared.data.log.size());
+}
+
 TEST_CASE("a category-1 stop damps for stop1_duration, then turns the torque off") {
   Rig rig;
   rig.input.qdot(6) = 3.0;  // over the velocity limit

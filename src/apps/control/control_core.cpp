@@ -194,6 +194,7 @@ void ControlCore::step(const CoreInput& input, CoreOutput& output) noexcept {
   si.stamps = {input.joints_stamp_s, input.ft_stamp_s, input.time_s, input.time_s,
                input.joints_newest_stamp_s};
   si.overrun = input.overrun;
+  si.kinematics = &controller_data_.robot;  // this cycle's, for q_
   safety::SafetyOutput so;
   safety::safetyStep(safety_model_, safety_data_, si, so);
   controller::noteAppliedTorque(controller_data_, so.tau);

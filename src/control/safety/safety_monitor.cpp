@@ -201,10 +201,15 @@ SafetyState safetyStep(const SafetyModel& model, SafetyData& data, const SafetyI
       input.surface_point != nullptr && input.surface_point->valid ? input.surface_point : nullptr;
   double normal_force = 0.0;
   if (finite) {
-    model::forwardKinematics(model.robot, data.robot, input.q);
-    data.tcp_pose = model::framePose(model.robot, data.robot, model.tcp_frame);
-    model::frameJacobian(model.robot, data.robot, model.tcp_frame, data.tcp_jacobian);
-    model::computeGravity(model.robot, data.robot);
+    const model::Data* robot = input.kinematics;
+    if (robot == nullptr || robot->q != input.q) {
+      model::forwardKinematics(model.robot, data.robot, input.q);
+      model::computeGravity(model.robot, data.robot);
+      robot = &data.robot;
+    }
+    data.tcp_pose = model::framePose(model.robot, *robot, model.tcp_frame);
+    model::frameJacobian(model.robot, *robot, model.tcp_frame, data.tcp_jacobian);
+    data.gravity_torque = robot->gravity_torque;
     tcp_velocity.noalias() = data.tcp_jacobian.topRows<3>() * input.qdot;
     tcp_angular.noalias() = data.tcp_jacobian.bottomRows<3>() * input.qdot;
     const Vector3 probe_axis = data.tcp_pose.rotation.col(2);
@@ -254,7 +259,7 @@ SafetyState safetyStep(const SafetyModel& model, SafetyData& data, const SafetyI
     };
     keep_out(p, model.tcp_frame);
     if (model.camera_frame >= 0) {
-      keep_out(model::framePose(model.robot, data.robot, model.camera_frame).translation,
+      keep_out(model::framePose(model.robot, *robot, model.camera_frame).translation,
                model.camera_frame);
     }
 
@@ -323,14 +328,14 @@ SafetyState safetyStep(const SafetyModel& model, SafetyData& data, const SafetyI
       const Eigen::AngleAxisd turn(data.retreat_rotation * data.tcp_pose.rotation.transpose());
       const Vector3 moment = model.retreat_rot_stiffness * turn.angle() * turn.axis() -
                              model.retreat_rot_damping * tcp_angular;
-      tau = data.robot.gravity_torque - model.joint_damping.cwiseProduct(input.qdot);
+      tau = data.gravity_torque - model.joint_damping.cwiseProduct(input.qdot);
       tau.noalias() += data.tcp_jacobian.topRows<3>().transpose() * force;
       tau.noalias() += data.tcp_jacobian.bottomRows<3>().transpose() * moment;
       break;
     }
     case SafetyState::kStop1:
       if (input.time_s - data.stop1_start_s < limits.stop1_duration_s) {
-        tau = data.robot.gravity_torque - model.joint_damping.cwiseProduct(input.qdot);
+        tau = data.gravity_torque - model.joint_damping.cwiseProduct(input.qdot);
       } else {
         enabled = false;
       }

@@ -1,7 +1,12 @@
 #pragma once
-// The safety monitor: runs every cycle after the controller, independently of it (its own
-// kinematics from the measured joints, its own limits from the board), and may override the
-// controller's torque. Faults latch until safetyReset(). Allocation-free after start-up.
+// The safety monitor: runs every cycle after the controller, independently of it (its own limits
+// from the board, its own reactions, no controller state), and may override the controller's
+// torque. Faults latch until safetyReset(). Allocation-free after start-up.
+//
+// Its kinematics are those of the measured joints. The cycle's shared ones (as the surface point
+// is shared) are used when the caller passes them for exactly this q: the same model functions on
+// the same input give the same numbers, so recomputing them would buy no independence. Without
+// them, or when they belong to another q, the monitor computes its own.
 //
 //   safetyStep(model, data, input, output);   // output.tau goes to the drives
 #include <array>
@@ -68,6 +73,9 @@ struct SafetyInput {
   bool surface_mode = false;  // the controller is in surface impedance (orientation, mesh age)
   InputStamps stamps;
   bool overrun = false;  // the previous cycle missed its deadline
+  // Optional: forwardKinematics and computeGravity of the same robot model, done this cycle
+  // (controller::updateKinematics does both). Used only if its q equals q.
+  const model::Data* kinematics = nullptr;
 };
 
 struct SafetyOutput {
@@ -80,7 +88,8 @@ struct SafetyOutput {
 };
 
 struct SafetyData {
-  model::Data robot;
+  model::Data robot;  // own kinematics, when the input brings none for its q
+  JointVector gravity_torque = JointVector::Zero();
   model::Jacobian tcp_jacobian = model::Jacobian::Zero();
   model::Transform tcp_pose;
   SafetyState state = SafetyState::kNormal;

@@ -168,6 +168,7 @@ void ClosedLoopRig::controlCycle(const sim::LoopSample& sample, sim::LoopCommand
   safety_input.surface_point = &point_;
   safety_input.surface_mode = true;
   safety_input.stamps = {sample.time_s, sample.time_s, sample.time_s, sample.time_s, sample.time_s};
+  safety_input.kinematics = &controller_data_.robot;
   safety::SafetyOutput safety_output;
   safety::safetyStep(safety_model_, safety_data_, safety_input, safety_output);
   controller::noteAppliedTorque(controller_data_, safety_output.tau);

@@ -102,6 +102,7 @@ IUS_BENCH(control_step) {
       safety_input.force = Eigen::Vector3d(0, 0, 0.5);
       safety_input.surface_point = &point;
       safety_input.surface_mode = true;
+      safety_input.kinematics = &cd.robot;  // shared as in ius-control
       ius::safety::safetyStep(sm, sd, safety_input, safety_output);
       const auto end = Clock::now();
       allocations += counter.count();
