@@ -28,6 +28,7 @@ void TaskImpedance::sweepInParallelOrder(Matrix6& v) {
   // three angles of a round come from the same matrix and their divide and square-root chains run
   // side by side instead of one after another.
   static constexpr int kRounds = 5;
+  static constexpr double kSeriesCoupling = 1e-3;  // |a_pq / gap| below which the series is exact
   static constexpr int kPairsPerRound = kTaskDim / 2;
   static constexpr int kPairs[kRounds][kPairsPerRound][2] = {{{0, 1}, {2, 3}, {4, 5}},
                                                              {{0, 2}, {1, 4}, {3, 5}},
@@ -45,34 +46,40 @@ void TaskImpedance::sweepInParallelOrder(Matrix6& v) {
         sines[r] = 0.0;
         continue;
       }
-      // The rotation in the (p, q) plane that zeroes a_pq (Numerical Recipes' convention).
-      const double theta = (rotated_(q, q) - rotated_(p, p)) / (2.0 * apq);
+      // The rotation in the (p, q) plane that zeroes a_pq (Numerical Recipes' convention):
+      // t = tan(angle) = sgn(theta) / (|theta| + sqrt(theta^2 + 1)), theta = gap / (2 a_pq).
+      const double gap = rotated_(q, q) - rotated_(p, p);
+      const double x = apq / gap;
+      if (std::abs(x) <= kSeriesCoupling) {
+        // A weak coupling (the warm-started case): t = x (1 - x^2 + 2 x^4) and
+        // c = 1 - t^2 / 2 + 3 t^4 / 8, both exact to O(x^6) ~ 1e-18, without square roots.
+        const double x2 = x * x;
+        const double t = x * (1.0 - x2 + 2.0 * x2 * x2);
+        const double t2 = t * t;
+        cosines[r] = 1.0 - 0.5 * t2 + 0.375 * t2 * t2;
+        sines[r] = t * cosines[r];
+        continue;
+      }
+      const double theta = gap / (2.0 * apq);
       const double t =
           (theta >= 0.0 ? 1.0 : -1.0) / (std::abs(theta) + std::sqrt(theta * theta + 1.0));
       cosines[r] = 1.0 / std::sqrt(t * t + 1.0);
       sines[r] = t * cosines[r];
     }
-    for (int r = 0; r < kPairsPerRound; ++r) {
-      const int p = round[r][0], q = round[r][1];
-      const double c = cosines[r], s = sines[r];
-      for (int k = 0; k < kTaskDim; ++k) {
-        const double a = rotated_(k, p), b = rotated_(k, q);
-        rotated_(k, p) = c * a - s * b;
-        rotated_(k, q) = s * a + c * b;
-        const double va = v(k, p), vb = v(k, q);
-        v(k, p) = c * va - s * vb;
-        v(k, q) = s * va + c * vb;
+    // A <- G^T A G as column rotations of A G, a transpose ((A G)^T = G^T A, A symmetric) and
+    // the same column rotations again: columns are contiguous, rows are not.
+    auto rotateColumns = [&](Matrix6& m) {
+      for (int r = 0; r < kPairsPerRound; ++r) {
+        const int p = round[r][0], q = round[r][1];
+        const Vector6 column_p = m.col(p);
+        m.col(p) = cosines[r] * column_p - sines[r] * m.col(q);
+        m.col(q) = sines[r] * column_p + cosines[r] * m.col(q);
       }
-    }
-    for (int r = 0; r < kPairsPerRound; ++r) {
-      const int p = round[r][0], q = round[r][1];
-      const double c = cosines[r], s = sines[r];
-      for (int k = 0; k < kTaskDim; ++k) {
-        const double a = rotated_(p, k), b = rotated_(q, k);
-        rotated_(p, k) = c * a - s * b;
-        rotated_(q, k) = s * a + c * b;
-      }
-    }
+    };
+    rotateColumns(rotated_);
+    rotated_.transposeInPlace();
+    rotateColumns(rotated_);
+    rotateColumns(v);
   }
 }
 

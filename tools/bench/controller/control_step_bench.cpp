@@ -1,6 +1,8 @@
 // The full RT control step on the ~100k-triangle brain dome: FK, J, g, M (updateKinematics), the
 // surface query at the TCP, rho, J_rho and the law (controllerStep) and the safety monitor.
 // The arm sweeps over the dome a few millimetres above it, as during an approach and scan.
+// KDL's kinematics step (kdl_step_ns_median's) is timed on the same thread in alternating blocks
+// of cycles, so that the ratio the issue asks for sees the same machine load on both sides.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -17,6 +19,7 @@
 #include "control/surface/closest_point.hpp"
 #include "geometry/brain_dome.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/kdl_reference.hpp"
 
 namespace {
 
@@ -61,8 +64,11 @@ IUS_BENCH(control_step) {
   ius::safety::SafetyOutput safety_output;
 
   const int cycles = 40000;
-  std::vector<double> ns;
+  constexpr int kBlock = 500;  // control cycles, then as many KDL steps, alternately
+  ius::testing::KdlReference kdl(context.board, "probe_tcp");
+  std::vector<double> ns, kdl_ns;
   ns.reserve(cycles);
+  kdl_ns.reserve(cycles);
   std::size_t allocations = 0;
   // On the thread the step runs on in ius-control: SCHED_FIFO at the board's priority on its
   // CPU, memory locked (each refused setting is a warning, and the figures say so).
@@ -72,14 +78,20 @@ IUS_BENCH(control_step) {
   rt.name = "ius-bench-step";
   rt.cpu = context.board.control.rt_cpu;
   rt.priority = context.board.control.rt_priority;
+  // A slow sweep: +-0.1 rad on joint 1 and +-0.05 rad on joints 3 and 4 move the TCP across the
+  // dome's folds.
+  auto sweep = [&](int cycle) {
+    const double t = cycle * cm.period_s;
+    ius::model::JointVector q = cm.posture;
+    q(0) += 0.1 * std::sin(0.7 * t);
+    q(2) += 0.05 * std::sin(1.3 * t);
+    q(3) += 0.05 * std::sin(0.9 * t);
+    return q;
+  };
   ius::runtime::RtThread thread(rt, [&] {
     for (int cycle = 0; cycle < cycles; ++cycle) {
-      // A slow sweep: +-0.1 rad on joints 1 and 3 moves the TCP across the dome's folds.
       const double t = cycle * cm.period_s;
-      ius::model::JointVector q = cm.posture;
-      q(0) += 0.1 * std::sin(0.7 * t);
-      q(2) += 0.05 * std::sin(1.3 * t);
-      q(3) += 0.05 * std::sin(0.9 * t);
+      const ius::model::JointVector q = sweep(cycle);
       ius::model::JointVector qdot = ius::model::JointVector::Zero();
       qdot(0) = 0.07 * std::cos(0.7 * t);
 
@@ -111,6 +123,15 @@ IUS_BENCH(control_step) {
           std::chrono::duration_cast<std::chrono::nanoseconds>(end - start).count()));
       // The bench measures cost, not safety: keep the monitor from latching a stop.
       if (sd.state != ius::safety::SafetyState::kNormal) ius::safety::safetyReset(sd, cycle);
+      if ((cycle + 1) % kBlock == 0) {
+        for (int k = cycle + 1 - kBlock; k <= cycle; ++k) {
+          const auto kdl_start = Clock::now();
+          kdl.step(sweep(k));
+          const auto kdl_end = Clock::now();
+          kdl_ns.push_back(static_cast<double>(
+              std::chrono::duration_cast<std::chrono::nanoseconds>(kdl_end - kdl_start).count()));
+        }
+      }
     }
   });
   thread.join();
@@ -119,4 +140,7 @@ IUS_BENCH(control_step) {
   ius::bench::report("control_step_ns_median", ius::bench::median(ns), "ns");
   ius::bench::report("control_step_ns_p999", ius::bench::percentile(ns, 0.999), "ns");
   ius::bench::report("control_step_allocs", static_cast<double>(allocations), "count");
+  const double kdl_median = ius::bench::median(kdl_ns);
+  ius::bench::report("control_step_kdl_step_ns_median", kdl_median, "ns");
+  ius::bench::report("control_step_vs_kdl_step_ratio", ius::bench::median(ns) / kdl_median, "x");
 }
