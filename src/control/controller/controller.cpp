@@ -92,6 +92,7 @@ ControllerModel makeControllerModel(const board::Board& board, const model::Mode
   model.posture = board.gains.nullspace.posture;
   model.gravity_comp_damping = board.gains.gravity_comp_damping;
   model.friction_compensation = board.gains.friction_compensation;
+  model.friction_at_rest = model::gazFrictionAtRest(model.friction_compensation.model);
   model.torque_max = board.limits.joints.torque_max;
   model.torque_rate_max_nm_per_s = board.limits.joints.torque_rate_max_nm_per_s;
   model.orientation_jacobian = board.gains.surface.orientation_jacobian;
@@ -184,7 +185,10 @@ StepStatus controllerStep(const ControllerModel& model, ControllerData& data,
                                   : data.coordinates.jacobian_decoupled;
       data.whitened_jt = j.transpose();
       model::solveMassLowerInPlace(data.robot, data.whitened_jt);
-      data.mobility.noalias() = data.whitened_jt.transpose() * data.whitened_jt;
+      data.mobility.setZero();  // X^T X as a sum of outer products of X's rows (vectorised)
+      for (int i = 0; i < kDof; ++i) {
+        data.mobility.noalias() += data.whitened_jt.row(i).transpose() * data.whitened_jt.row(i);
+      }
       data.minv_jt = data.whitened_jt;
       model::solveMassUpperInPlace(data.robot, data.minv_jt);
       if (model.surface_stiffness.minCoeff() > 0.0) {
@@ -250,9 +254,9 @@ StepStatus controllerStep(const ControllerModel& model, ControllerData& data,
   }
   data.tau_friction.setZero();
   if (applied != ControlMode::kGravityCompensation && model.friction_compensation.fraction > 0.0) {
-    data.tau_friction =
-        model.friction_compensation.fraction *
-        model::gazFrictionTorque(model.friction_compensation.model, data.qdot_desired);
+    data.tau_friction = model.friction_compensation.fraction *
+                        model::gazFrictionTorque(model.friction_compensation.model,
+                                                 model.friction_at_rest, data.qdot_desired);
     tau += data.tau_friction;
   }
   output.tau_unlimited = tau;

@@ -53,6 +53,7 @@ struct ControllerModel {
   // setpoint asks for (not the measured one: that would be negative damping where the arm has
   // less friction than the model).
   board::FrictionCompensation friction_compensation;
+  JointVector friction_at_rest = JointVector::Zero();  // gazFrictionAtRest of its model
   JointVector torque_max = JointVector::Zero();
   double torque_rate_max_nm_per_s = 1000.0;
   // Near singularities: with every surface stiffness > 0, the squared modal frequencies (the

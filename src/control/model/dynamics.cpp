@@ -7,7 +7,9 @@ namespace ius::model {
 
 namespace {
 
-inline std::size_t at(int i) { return static_cast<std::size_t>(i); }
+inline std::size_t at(int i) {
+  return static_cast<std::size_t>(i);
+}
 
 // Parallel-axis term: inertia of a point mass m at `offset` about the origin.
 inline Matrix3 pointInertia(double mass, const Vector3& offset) {
@@ -99,7 +101,8 @@ const JointMatrix& computeMassMatrix(const Model& model, Data& data) {
     const Vector3& com = data.com_world[at(i)];
     const double total = composite_mass + mass;
     const Vector3 combined_com = (composite_mass * composite_com + mass * com) / total;
-    composite_inertia = composite_inertia + pointInertia(composite_mass, composite_com - combined_com) +
+    composite_inertia = composite_inertia +
+                        pointInertia(composite_mass, composite_com - combined_com) +
                         data.inertia_world[at(i)] + pointInertia(mass, com - combined_com);
     composite_mass = total;
     composite_com = combined_com;
@@ -107,7 +110,8 @@ const JointMatrix& computeMassMatrix(const Model& model, Data& data) {
     // Unit acceleration of joint i moves the composite body i..n-1: the wrench it needs, about
     // the composite CoM, projected on every joint axis j <= i.
     const Vector3& axis = data.joint_axis[at(i)];
-    const Vector3 force = composite_mass * axis.cross(composite_com - data.joint_pose[at(i)].translation);
+    const Vector3 force =
+        composite_mass * axis.cross(composite_com - data.joint_pose[at(i)].translation);
     const Vector3 moment_about_com = composite_inertia * axis;
     for (int j = 0; j <= i; ++j) {
       const Vector3 moment =
@@ -121,7 +125,9 @@ const JointMatrix& computeMassMatrix(const Model& model, Data& data) {
 
 bool factorizeMassMatrix(Data& data) {
   data.mass_factor.compute(data.mass);
-  return data.mass_factor.info() == Eigen::Success;
+  if (data.mass_factor.info() != Eigen::Success) return false;
+  data.mass_factor_diagonal_inverse = data.mass_factor.matrixLLT().diagonal().cwiseInverse();
+  return true;
 }
 
 const JointVector& computeCoriolis(const Model& model, Data& data, const JointVector& qdot) {

@@ -10,4 +10,11 @@ namespace ius::model {
 board::JointArray gazFrictionTorque(const board::GazFriction& friction,
                                     const board::JointArray& qdot);
 
+// The sigmoid's value at rest, phi1 / (1 + exp(-phi2 phi3)): a constant of the model, computed
+// once so that a cycle pays for one exponential per joint instead of two.
+board::JointArray gazFrictionAtRest(const board::GazFriction& friction);
+board::JointArray gazFrictionTorque(const board::GazFriction& friction,
+                                    const board::JointArray& at_rest,
+                                    const board::JointArray& qdot);
+
 }  // namespace ius::model

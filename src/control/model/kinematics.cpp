@@ -60,7 +60,8 @@ void frameJacobian(const Model& model, const Data& data, FrameIndex frame, Jacob
   const Frame& f = model.frames[static_cast<std::size_t>(frame)];
   jacobian.setZero();
   if (f.joint < 0) return;
-  const Vector3 origin = data.joint_pose[static_cast<std::size_t>(f.joint)] * f.placement.translation;
+  const Vector3 origin =
+      data.joint_pose[static_cast<std::size_t>(f.joint)] * f.placement.translation;
   for (int i = 0; i <= f.joint; ++i) {
     const Vector3& axis = data.joint_axis[static_cast<std::size_t>(i)];
     jacobian.block<3, 1>(0, i) =

@@ -91,6 +91,7 @@ struct Data {
   JointVector coriolis_torque = JointVector::Zero();
   JointMatrix mass = JointMatrix::Zero();
   Eigen::LLT<JointMatrix> mass_factor;  // fixed-size: factorising does not allocate
+  JointVector mass_factor_diagonal_inverse = JointVector::Zero();  // 1 / L_ii, for the solves
   // Scratch for the recursive algorithms, in the base frame.
   std::array<Vector3, kDof> com_world;
   std::array<Matrix3, kDof> inertia_world;  // rotational inertia about the CoM

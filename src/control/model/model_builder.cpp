@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Geometry>
 #include <urdf_parser/urdf_parser.h>
+#include <Eigen/Geometry>
 
 namespace ius::model {
 
@@ -118,8 +118,8 @@ Model buildModel(const ChainSpec& spec) {
       case urdf::Joint::CONTINUOUS: {
         if (body + 1 >= kDof) {
           throw ModelError(spec.urdf_path + ": more than " + std::to_string(kDof) +
-                           " moving joints between '" + spec.base_link + "' and '" +
-                           spec.tip_link + "'");
+                           " moving joints between '" + spec.base_link + "' and '" + spec.tip_link +
+                           "'");
         }
         ++body;
         Joint& out = model.joints[static_cast<std::size_t>(body)];
@@ -140,7 +140,8 @@ Model buildModel(const ChainSpec& spec) {
         throw ModelError(spec.urdf_path + ": joint '" + joint->name +
                          "' is neither revolute, continuous nor fixed");
     }
-    Inertia& carrier = body < 0 ? ignored_base : model.joints[static_cast<std::size_t>(body)].inertia;
+    Inertia& carrier =
+        body < 0 ? ignored_base : model.joints[static_cast<std::size_t>(body)].inertia;
     addLinkInertia(carrier, child, pending);
     addFrame(model, child.name, body, pending);
   }
