@@ -76,3 +76,45 @@ TEST_CASE("a prismatic joint in the chain is rejected", "[model][bad-input]") {
   spec.urdf_path = path;
   CHECK_THROWS_WITH(model::buildModel(spec), Contains("panda_joint3"));
 }
+
+TEST_CASE("signed-permutation joint origins take the column path and give the same kinematics",
+          "[model]") {
+  const board::Board board = board::loadBoard(IUS_BOARDS_DIR "/sim");
+  const model::Model fast = model::buildModel(board);
+  int permutations = 0;
+  for (const model::Joint& joint : fast.joints) permutations += joint.origin_is_signed_permutation;
+  CHECK(permutations == model::kDof);  // the Panda's rpy are all multiples of pi/2
+
+  // The same model forced through the general product.
+  model::Model general = fast;
+  for (model::Joint& joint : general.joints) joint.origin_is_signed_permutation = false;
+  model::Data a, b;
+  const model::JointVector q = (model::JointVector() << 0.3, -0.7, 0.2, -2.1, 0.4, 1.9, -0.6)
+                                   .finished();
+  model::forwardKinematics(fast, a, q);
+  model::forwardKinematics(general, b, q);
+  for (int i = 0; i < model::kDof; ++i) {
+    CHECK((a.joint_pose[static_cast<std::size_t>(i)].rotation -
+           b.joint_pose[static_cast<std::size_t>(i)].rotation)
+              .cwiseAbs()
+              .maxCoeff() == 0.0);
+    CHECK((a.joint_pose[static_cast<std::size_t>(i)].translation -
+           b.joint_pose[static_cast<std::size_t>(i)].translation)
+              .norm() == 0.0);
+  }
+
+  // A general rotation is left to the product, and untouched.
+  model::Joint tilted;
+  tilted.origin.rotation = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const Eigen::Matrix3d before = tilted.origin.rotation;
+  model::classifyOrigin(tilted);
+  CHECK_FALSE(tilted.origin_is_signed_permutation);
+  CHECK(tilted.origin.rotation == before);
+  // A rotation by -pi/2 about x with cos(pi/2)'s rounding is snapped to its exact permutation.
+  model::Joint quarter;
+  quarter.origin.rotation = Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  model::classifyOrigin(quarter);
+  REQUIRE(quarter.origin_is_signed_permutation);
+  CHECK(quarter.column_source == std::array<int, 3>{0, 2, 1});
+  CHECK(quarter.column_sign == std::array<double, 3>{1.0, -1.0, 1.0});
+}

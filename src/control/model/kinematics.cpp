@@ -37,6 +37,39 @@ inline Matrix3 rotateAboutAxis(const Matrix3& origin_rotation, const Vector3& ax
 
 }  // namespace
 
+void classifyOrigin(Joint& joint) {
+  constexpr double kTolerance = 1e-12;
+  Matrix3 snapped = Matrix3::Zero();
+  std::array<int, 3> source{};
+  std::array<double, 3> sign{};
+  std::array<bool, 3> row_used{};
+  for (int k = 0; k < 3; ++k) {
+    int found = -1;
+    for (int r = 0; r < 3; ++r) {
+      const double value = joint.origin.rotation(r, k);
+      if (std::abs(std::abs(value) - 1.0) <= kTolerance) {
+        if (found >= 0) found = 3;  // two unit entries: not a permutation
+        else found = r;
+      } else if (std::abs(value) > kTolerance) {
+        found = 3;
+      }
+    }
+    const std::size_t row = static_cast<std::size_t>(found);
+    if (found < 0 || found > 2 || row_used[row]) {
+      joint.origin_is_signed_permutation = false;
+      return;
+    }
+    row_used[row] = true;
+    source[static_cast<std::size_t>(k)] = found;
+    sign[static_cast<std::size_t>(k)] = joint.origin.rotation(found, k) > 0.0 ? 1.0 : -1.0;
+    snapped(found, k) = sign[static_cast<std::size_t>(k)];
+  }
+  joint.origin.rotation = snapped;
+  joint.column_source = source;
+  joint.column_sign = sign;
+  joint.origin_is_signed_permutation = true;
+}
+
 void forwardKinematics(const Model& model, Data& data, const JointVector& q) {
   data.q = q;
   Transform parent;
@@ -44,7 +77,16 @@ void forwardKinematics(const Model& model, Data& data, const JointVector& q) {
     const Joint& joint = model.joints[static_cast<std::size_t>(i)];
     Transform& pose = data.joint_pose[static_cast<std::size_t>(i)];
     pose.translation = parent.rotation * joint.origin.translation + parent.translation;
-    pose.rotation = rotateAboutAxis(parent.rotation * joint.origin.rotation, joint.axis, q[i]);
+    Matrix3 origin_rotation;
+    if (joint.origin_is_signed_permutation) {
+      for (std::size_t k = 0; k < 3; ++k) {
+        origin_rotation.col(static_cast<int>(k)) =
+            joint.column_sign[k] * parent.rotation.col(joint.column_source[k]);
+      }
+    } else {
+      origin_rotation.noalias() = parent.rotation * joint.origin.rotation;
+    }
+    pose.rotation = rotateAboutAxis(origin_rotation, joint.axis, q[i]);
     data.joint_axis[static_cast<std::size_t>(i)] = pose.rotation * joint.axis;
     parent = pose;
   }

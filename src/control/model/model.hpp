@@ -55,7 +55,17 @@ struct Joint {
   Transform origin;
   Vector3 axis = Vector3::UnitZ();
   Inertia inertia;
+  // origin.rotation as a signed permutation, when it is one (URDF rpy in multiples of pi/2, as
+  // on most arms): column k of R * origin.rotation is then column_sign[k] * R.col(column_source[k])
+  // and forward kinematics selects columns instead of multiplying matrices.
+  bool origin_is_signed_permutation = false;
+  std::array<int, 3> column_source{0, 1, 2};
+  std::array<double, 3> column_sign{1.0, 1.0, 1.0};
 };
+
+// Sets joint.origin_is_signed_permutation and its columns from joint.origin.rotation; snaps the
+// rotation's entries within 1e-12 of 0 or +-1 to them when it is one (cos(pi/2) is 6e-17).
+void classifyOrigin(Joint& joint);
 
 using FrameIndex = std::int16_t;
 

@@ -124,6 +124,7 @@ Model buildModel(const ChainSpec& spec) {
         ++body;
         Joint& out = model.joints[static_cast<std::size_t>(body)];
         out.origin = pending * origin;
+        classifyOrigin(out);
         const Vector3 axis(joint->axis.x, joint->axis.y, joint->axis.z);
         if (axis.norm() < 1e-12) throw ModelError(joint->name + ": zero joint axis");
         out.axis = axis.normalized();
