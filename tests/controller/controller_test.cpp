@@ -116,7 +116,7 @@ TEST_CASE("the null-space torque causes no task-space acceleration (dynamic cons
   ControllerOutput out;
   REQUIRE(controllerStep(cm, data, input, out) == StepStatus::kOk);
   REQUIRE(data.tau_nullspace.norm() > 0.1);
-  const JointVector joint_acceleration = data.robot.mass_factor.solve(data.tau_nullspace);
+  const JointVector joint_acceleration = model::solveMass(data.robot, data.tau_nullspace);
   const Vector6 task_acceleration = data.coordinates.jacobian * joint_acceleration;
   CHECK(task_acceleration.norm() < 1e-9 * joint_acceleration.norm() + 1e-12);
 }
@@ -240,7 +240,7 @@ TEST_CASE("closed loop on the own rigid-body model: the probe settles on rho_d o
         model::computeCoriolis(cm.robot, plant, qdot) + model::computeGravity(cm.robot, plant);
     model::computeMassMatrix(cm.robot, plant);
     REQUIRE(model::factorizeMassMatrix(plant));
-    const JointVector qddot = plant.mass_factor.solve(out.tau - bias);
+    const JointVector qddot = model::solveMass(plant, out.tau - bias);
     qdot += dt * qddot;
     q += dt * qdot;
   }

@@ -89,8 +89,8 @@ TEST_CASE("signed-permutation joint origins take the column path and give the sa
   model::Model general = fast;
   for (model::Joint& joint : general.joints) joint.origin_is_signed_permutation = false;
   model::Data a, b;
-  const model::JointVector q = (model::JointVector() << 0.3, -0.7, 0.2, -2.1, 0.4, 1.9, -0.6)
-                                   .finished();
+  const model::JointVector q =
+      (model::JointVector() << 0.3, -0.7, 0.2, -2.1, 0.4, 1.9, -0.6).finished();
   model::forwardKinematics(fast, a, q);
   model::forwardKinematics(general, b, q);
   for (int i = 0; i < model::kDof; ++i) {
@@ -112,7 +112,8 @@ TEST_CASE("signed-permutation joint origins take the column path and give the sa
   CHECK(tilted.origin.rotation == before);
   // A rotation by -pi/2 about x with cos(pi/2)'s rounding is snapped to its exact permutation.
   model::Joint quarter;
-  quarter.origin.rotation = Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  quarter.origin.rotation =
+      Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
   model::classifyOrigin(quarter);
   REQUIRE(quarter.origin_is_signed_permutation);
   CHECK(quarter.column_source == std::array<int, 3>{0, 2, 1});

@@ -1,10 +1,13 @@
 // Checks that need no reference implementation: physical identities and finite differences.
+#include <limits>
 #include <random>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <catch2/catch.hpp>
 
 #include "board/board.hpp"
+#include "control/model/mass_factor_solve.hpp"
 #include "control/model/model_builder.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/random_configurations.hpp"
@@ -47,8 +50,20 @@ TEST_CASE("mass matrix is symmetric positive definite", "[model]") {
     CHECK(eigen.eigenvalues().minCoeff() > 1e-4);
     REQUIRE(model::factorizeMassMatrix(f.data));
     const model::JointVector rhs = model::JointVector::Random();
-    CHECK((mass * f.data.mass_factor.solve(rhs) - rhs).norm() < 1e-9);
+    CHECK((mass * model::solveMass(f.data, rhs) - rhs).norm() < 1e-9);
+    // The fixed-size factor is Eigen's (the reference), to rounding.
+    const Eigen::LLT<model::JointMatrix> reference(mass);
+    const model::JointMatrix lower = f.data.mass_factor.triangularView<Eigen::Lower>();
+    const model::JointMatrix reference_lower = reference.matrixL();
+    CHECK((lower - reference_lower).norm() <= 1e-12 * reference_lower.norm());
   }
+  // Not positive definite, or not finite: refused.
+  f.data.mass = model::JointMatrix::Identity();
+  f.data.mass(4, 4) = -1e-3;
+  CHECK_FALSE(model::factorizeMassMatrix(f.data));
+  f.data.mass = model::JointMatrix::Identity();
+  f.data.mass(2, 2) = std::numeric_limits<double>::quiet_NaN();
+  CHECK_FALSE(model::factorizeMassMatrix(f.data));
 }
 
 TEST_CASE("qdot^T (Mdot - 2C) qdot = 0: Coriolis torque is consistent with M", "[model]") {
@@ -101,7 +116,8 @@ TEST_CASE("Jacobian is the derivative of forward kinematics", "[model]") {
       const model::Transform minus = model::framePose(f.model, f.data, tcp);
       const Eigen::Vector3d velocity = (plus.translation - minus.translation) / (2 * h);
       // Angular velocity from the skew part of Rdot R^T.
-      const Eigen::Matrix3d skew = (plus.rotation - minus.rotation) / (2 * h) * pose.rotation.transpose();
+      const Eigen::Matrix3d skew =
+          (plus.rotation - minus.rotation) / (2 * h) * pose.rotation.transpose();
       const Eigen::Vector3d omega(skew(2, 1), skew(0, 2), skew(1, 0));
       CHECK((velocity - jacobian.block<3, 1>(0, i)).norm() < 1e-7);
       CHECK((omega - jacobian.block<3, 1>(3, i)).norm() < 1e-7);
@@ -151,5 +167,8 @@ TEST_CASE("the model functions make no heap allocation", "[model][rt]") {
   int* volatile escaped = nullptr;
   CHECK(testing::countAllocations([&] { escaped = new int(1); }) == 1);
   delete escaped;
-  CHECK(testing::countAllocations([] { Eigen::VectorXd v(64); v.setZero(); }) == 1);
+  CHECK(testing::countAllocations([] {
+          Eigen::VectorXd v(64);
+          v.setZero();
+        }) == 1);
 }

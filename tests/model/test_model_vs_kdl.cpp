@@ -67,8 +67,8 @@ TEST_CASE("gravity, mass matrix and Coriolis torque match KDL", "[model][kdl]") 
     model::forwardKinematics(f.model, f.data, q);
     worst_gravity = std::max(worst_gravity,
                              relativeError(model::computeGravity(f.model, f.data), kdl.gravity(q)));
-    worst_mass = std::max(worst_mass,
-                          relativeError(model::computeMassMatrix(f.model, f.data), kdl.mass(q)));
+    worst_mass =
+        std::max(worst_mass, relativeError(model::computeMassMatrix(f.model, f.data), kdl.mass(q)));
     worst_coriolis = std::max(
         worst_coriolis,
         relativeError(model::computeCoriolis(f.model, f.data, qdot), kdl.coriolis(q, qdot)));

@@ -1,6 +1,8 @@
 // Dynamics in the base frame over the kinematics that forwardKinematics left in Data.
 // Bodies are described by their world CoM and world rotational inertia about the CoM, which keeps
 // every recursion to 3-vectors and 3x3 matrices.
+#include <cmath>
+
 #include "control/model/model.hpp"
 
 namespace ius::model {
@@ -124,9 +126,27 @@ const JointMatrix& computeMassMatrix(const Model& model, Data& data) {
 }
 
 bool factorizeMassMatrix(Data& data) {
-  data.mass_factor.compute(data.mass);
-  if (data.mass_factor.info() != Eigen::Success) return false;
-  data.mass_factor_diagonal_inverse = data.mass_factor.matrixLLT().diagonal().cwiseInverse();
+  // Right-looking L D L^T at the fixed size (Eigen's LLT runs its dynamic-size kernel here), then
+  // L D^1/2: the chain from one pivot to the next is one division, and the square roots run side
+  // by side at the end. Whole columns are updated (fixed length, vectorised); what lands above
+  // the diagonal is never read. A pivot that is not positive (or NaN) fails.
+  JointMatrix& a = data.mass_factor;
+  JointVector& inverse_root = data.mass_factor_diagonal_inverse;
+  a = data.mass;
+  JointVector pivot;
+  for (int j = 0; j < kDof; ++j) {
+    pivot(j) = a(j, j);
+    if (!(pivot(j) > 0.0) || !std::isfinite(pivot(j))) return false;
+    const double inverse = 1.0 / pivot(j);
+    for (int k = j + 1; k < kDof; ++k) a.col(k) -= (a(k, j) * inverse) * a.col(j);
+    a.col(j) *= inverse;  // column j of the unit lower factor
+  }
+  for (int j = 0; j < kDof; ++j) {
+    const double root = std::sqrt(pivot(j));
+    a.col(j) *= root;
+    a(j, j) = root;
+    inverse_root(j) = 1.0 / root;
+  }
   return true;
 }
 

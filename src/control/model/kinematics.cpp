@@ -48,8 +48,10 @@ void classifyOrigin(Joint& joint) {
     for (int r = 0; r < 3; ++r) {
       const double value = joint.origin.rotation(r, k);
       if (std::abs(std::abs(value) - 1.0) <= kTolerance) {
-        if (found >= 0) found = 3;  // two unit entries: not a permutation
-        else found = r;
+        if (found >= 0)
+          found = 3;  // two unit entries: not a permutation
+        else
+          found = r;
       } else if (std::abs(value) > kTolerance) {
         found = 3;
       }

@@ -9,12 +9,12 @@
 namespace ius::model {
 
 template <int Cols>
-using JointRows = Eigen::Matrix<double, kDof, Cols, Eigen::RowMajor>;
+using JointRows = Eigen::Matrix<double, kDof, Cols, Cols == 1 ? Eigen::ColMajor : Eigen::RowMajor>;
 
 // b <- L^-1 b.
 template <int Cols>
 void solveMassLowerInPlace(const Data& data, JointRows<Cols>& b) {
-  const JointMatrix& l = data.mass_factor.matrixLLT();  // lower triangle holds L
+  const JointMatrix& l = data.mass_factor;
   for (int i = 0; i < kDof; ++i) {
     for (int k = 0; k < i; ++k) b.row(i) -= l(i, k) * b.row(k);
     b.row(i) *= data.mass_factor_diagonal_inverse(i);
@@ -24,11 +24,19 @@ void solveMassLowerInPlace(const Data& data, JointRows<Cols>& b) {
 // b <- L^-T b.
 template <int Cols>
 void solveMassUpperInPlace(const Data& data, JointRows<Cols>& b) {
-  const JointMatrix& l = data.mass_factor.matrixLLT();
+  const JointMatrix& l = data.mass_factor;
   for (int i = kDof - 1; i >= 0; --i) {
     for (int k = i + 1; k < kDof; ++k) b.row(i) -= l(k, i) * b.row(k);
     b.row(i) *= data.mass_factor_diagonal_inverse(i);
   }
+}
+
+// M^-1 b (off the hot path: tests and tools).
+inline JointVector solveMass(const Data& data, const JointVector& b) {
+  JointRows<1> x = b;
+  solveMassLowerInPlace(data, x);
+  solveMassUpperInPlace(data, x);
+  return x;
 }
 
 }  // namespace ius::model

@@ -6,7 +6,6 @@
 #include <cstdint>
 #include <string>
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -100,7 +99,8 @@ struct Data {
   JointVector gravity_torque = JointVector::Zero();
   JointVector coriolis_torque = JointVector::Zero();
   JointMatrix mass = JointMatrix::Zero();
-  Eigen::LLT<JointMatrix> mass_factor;  // fixed-size: factorising does not allocate
+  // M = L L^T after factorizeMassMatrix: L in the lower triangle (the upper one is scratch).
+  JointMatrix mass_factor = JointMatrix::Zero();
   JointVector mass_factor_diagonal_inverse = JointVector::Zero();  // 1 / L_ii, for the solves
   // Scratch for the recursive algorithms, in the base frame.
   std::array<Vector3, kDof> com_world;
