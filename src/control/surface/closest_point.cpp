@@ -64,9 +64,9 @@ void addFaceDerivatives(const SurfaceModel& model, int t, double weight, FieldDe
   }
 }
 
-inline double angleBetween(const Vec3& a, const Vec3& b) {
-  return std::atan2(a.cross(b).norm(), a.dot(b));
-}
+// |a - b|^2 of unit vectors, 4 sin^2(angle / 2): zero where they agree and increasing with the
+// angle up to pi, which is all the blending weights below need, without a trigonometric call.
+inline double chordSquared(const Vec3& a, const Vec3& b) { return (a - b).squaredNorm(); }
 
 }  // namespace
 
@@ -371,17 +371,17 @@ bool closestPoint(const SurfaceModel& model, QueryScratch& scratch, const Vec3& 
         addFaceDerivatives(model, t, 1.0, fields);
         break;
       }
-      const double to_t = angleBetween(outward, model.face_normals[static_cast<std::size_t>(t)]);
+      const double to_t = chordSquared(outward, model.face_normals[static_cast<std::size_t>(t)]);
       const double to_other =
-          angleBetween(outward, model.face_normals[static_cast<std::size_t>(other)]);
-      const double w = to_t + to_other > 1e-12 ? to_t / (to_t + to_other) : 0.5;
+          chordSquared(outward, model.face_normals[static_cast<std::size_t>(other)]);
+      const double w = to_t + to_other > 1e-24 ? to_t / (to_t + to_other) : 0.5;
       addFaceDerivatives(model, t, 1.0 - w, fields);
       addFaceDerivatives(model, other, w, fields);
       break;
     }
     case SurfaceFeature::kVertex:
     default: {
-      // Inverse-square angular weights over the vertex's triangles: the nearest face normal
+      // Inverse squared-chord weights over the vertex's triangles: the nearest face normal
       // dominates as p approaches that face's region.
       const std::size_t v = static_cast<std::size_t>(tri[best_hit.feature_index]);
       const int begin = model.vertex_triangle_offsets[v];
@@ -389,13 +389,12 @@ bool closestPoint(const SurfaceModel& model, QueryScratch& scratch, const Vec3& 
       double total = 0.0;
       for (int i = begin; i < end; ++i) {
         const int f = model.vertex_triangles[static_cast<std::size_t>(i)];
-        const double angle = angleBetween(outward, model.face_normals[static_cast<std::size_t>(f)]);
-        total += 1.0 / (angle * angle + 1e-8);
+        total += 1.0 / (chordSquared(outward, model.face_normals[static_cast<std::size_t>(f)]) + 1e-8);
       }
       for (int i = begin; i < end; ++i) {
         const int f = model.vertex_triangles[static_cast<std::size_t>(i)];
-        const double angle = angleBetween(outward, model.face_normals[static_cast<std::size_t>(f)]);
-        addFaceDerivatives(model, f, 1.0 / (angle * angle + 1e-8) / total, fields);
+        const double chord = chordSquared(outward, model.face_normals[static_cast<std::size_t>(f)]);
+        addFaceDerivatives(model, f, 1.0 / (chord + 1e-8) / total, fields);
       }
       break;
     }
