@@ -117,7 +117,8 @@ TEST_CASE("the null-space torque causes no task-space acceleration (dynamic cons
   REQUIRE(controllerStep(cm, data, input, out) == StepStatus::kOk);
   REQUIRE(data.tau_nullspace.norm() > 0.1);
   const JointVector joint_acceleration = model::solveMass(data.robot, data.tau_nullspace);
-  const Vector6 task_acceleration = data.coordinates.jacobian * joint_acceleration;
+  // The decoupled rows span the exact J's row space: the same null space.
+  const Vector6 task_acceleration = data.coordinates.jacobian_decoupled * joint_acceleration;
   CHECK(task_acceleration.norm() < 1e-9 * joint_acceleration.norm() + 1e-12);
 }
 
@@ -275,7 +276,7 @@ TEST_CASE("friction feed-forward follows the setpoint's motion, never the measur
   input.qdot.setZero();
   input.surface.velocity = Vector3(0.01, 0.0, 0.0);
   REQUIRE(controllerStep(cm, data, input, out) == StepStatus::kOk);
-  const Vector6 task_rate = data.coordinates.jacobian * data.qdot_desired;
+  const Vector6 task_rate = data.coordinates.jacobian_decoupled * data.qdot_desired;
   CHECK(task_rate(0) == Approx(0.01).epsilon(1e-6));
   CHECK(task_rate.segment<2>(1).norm() < 1e-9);
   const JointVector expected =

@@ -81,6 +81,40 @@ TEST_CASE("J_rho matches central finite differences of rho(q) on a sphere") {
   checkJacobianAgainstFiniteDifferences(sphere, 2);
 }
 
+TEST_CASE("surfaceRate is J_rho qdot; without the exact J the decoupled one is unchanged") {
+  testing::AnalyticSphere sphere;
+  sphere.centre = Eigen::Vector3d(0.35, 0.05, 0.15);
+  sphere.radius = 0.12;
+  const model::Model& robot = testing::simModel();
+  const model::FrameIndex tcp = model::frameIndex(robot, "probe_tcp");
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-0.3, 0.3);
+  for (int trial = 0; trial < 50; ++trial) {
+    model::JointVector q = testing::homePosture();
+    model::JointVector qdot;
+    for (int i = 0; i < model::kDof; ++i) {
+      q(i) += u(rng);
+      qdot(i) = u(rng);
+    }
+    model::Data data;
+    model::forwardKinematics(robot, data, q);
+    const model::Transform pose = model::framePose(robot, data, tcp);
+    model::Jacobian jacobian;
+    model::frameJacobian(robot, data, tcp, jacobian);
+    const surface::SurfacePoint point = sphere.query(pose.translation);
+    SurfaceCoordinates full, lean;
+    REQUIRE(controller::computeSurfaceCoordinates(pose, jacobian, point, 0.4, full));
+    REQUIRE(controller::computeSurfaceCoordinates(pose, jacobian, point, 0.4, lean, false));
+    const Vector6 rate = controller::surfaceRate(full, point, jacobian.topRows<3>() * qdot,
+                                                 jacobian.bottomRows<3>() * qdot);
+    const Vector6 expected = full.jacobian * qdot;
+    CHECK((rate - expected).norm() <= 1e-12 * (1.0 + expected.norm()));
+    CHECK(lean.jacobian.norm() == 0.0);
+    CHECK((lean.jacobian_decoupled - full.jacobian_decoupled).norm() == 0.0);
+    CHECK((lean.rho - full.rho).norm() == 0.0);
+  }
+}
+
 TEST_CASE("rho measures chart position, signed distance and the orientation error") {
   testing::AnalyticPlane plane;  // z = 0, t1 = x
   model::Transform pose;

@@ -153,7 +153,8 @@ StepStatus controllerStep(const ControllerModel& model, ControllerData& data,
     const bool ok =
         input.surface_point != nullptr &&
         computeSurfaceCoordinates(data.tcp_pose, data.tcp_jacobian, *input.surface_point,
-                                  input.surface.psi, data.coordinates);
+                                  input.surface.psi, data.coordinates,
+                                  model.orientation_jacobian == board::OrientationJacobian::kExact);
     if (!ok) {
       applied = ControlMode::kGravityCompensation;
       status = StepStatus::kNoSurfacePoint;
@@ -204,7 +205,9 @@ StepStatus controllerStep(const ControllerModel& model, ControllerData& data,
           data.task_damping.setZero();
         }
       }
-      data.rho_dot.noalias() = data.coordinates.jacobian * input.qdot;
+      const Vector3 tcp_velocity = data.tcp_jacobian.topRows<3>() * input.qdot;
+      const Vector3 omega = data.tcp_jacobian.bottomRows<3>() * input.qdot;
+      data.rho_dot = surfaceRate(data.coordinates, *input.surface_point, tcp_velocity, omega);
       Vector6 error;
       error.head<3>() = input.surface.position - data.coordinates.rho.head<3>();
       error.tail<3>() = -data.coordinates.rho.tail<3>();  // eps_d = 0: R_d itself is commanded
@@ -213,9 +216,7 @@ StepStatus controllerStep(const ControllerModel& model, ControllerData& data,
       if (model.orientation_jacobian == board::OrientationJacobian::kExact) {
         rate_error.tail<3>() = -data.rho_dot.tail<3>();
       } else {
-        const Vector3 omega = data.tcp_jacobian.bottomRows<3>() * input.qdot;
-        const Vector3 turn_rate =
-            data.coordinates.desired_rotation_rate * (data.tcp_jacobian.topRows<3>() * input.qdot);
+        const Vector3 turn_rate = data.coordinates.desired_rotation_rate * tcp_velocity;
         const double alpha = model.period_s / (model.turn_rate_filter_s + model.period_s);
         if (data.turn_rate_valid) {
           data.turn_rate_filtered += alpha * (turn_rate - data.turn_rate_filtered);

@@ -26,7 +26,7 @@ Matrix3 desiredProbeRotation(const Matrix3& surface_frame, double psi) {
 bool computeSurfaceCoordinates(const model::Transform& tcp_pose,
                                const model::Jacobian& tcp_jacobian,
                                const surface::SurfacePoint& point, double psi,
-                               SurfaceCoordinates& out) {
+                               SurfaceCoordinates& out, bool exact_jacobian) {
   if (!point.valid) return false;
   const Matrix3& frame = point.frame;
   const Matrix3 desired = desiredProbeRotation(frame, psi);
@@ -52,23 +52,27 @@ bool computeSurfaceCoordinates(const model::Transform& tcp_pose,
   const auto angular = tcp_jacobian.bottomRows<3>();
   // eps = vec(q_e), q_e of R_e = R_d^T R; d eps/dt = 1/2 (w I - [v]x) R_d^T (omega - omega_d).
   const Matrix3 eps_rate = 0.5 * (error.w() * Matrix3::Identity() - skew(error.vec()));
-  Eigen::Matrix<double, 3, kDof> relative_angular = angular - rotation_rate * linear;
 
   Vector6 rho;
   rho.head<2>() = point.s;
   rho(2) = point.signed_distance;
   rho.tail<3>() = error.vec();
-  TaskJacobian jacobian;
-  jacobian.topRows<2>() = point.ds_dp * linear;
-  jacobian.row(2) = point.dd_dp.transpose() * linear;
+  TaskJacobian decoupled;
+  decoupled.topRows<2>().noalias() = point.ds_dp * linear;
+  decoupled.row(2).noalias() = point.dd_dp.transpose() * linear;
   const Matrix3 eps_rate_base = eps_rate * desired.transpose();
-  jacobian.bottomRows<3>() = eps_rate_base * relative_angular;
+  decoupled.bottomRows<3>().noalias() = eps_rate_base * angular;
+  TaskJacobian exact = TaskJacobian::Zero();
+  if (exact_jacobian) {
+    exact.topRows<3>() = decoupled.topRows<3>();
+    exact.bottomRows<3>() = decoupled.bottomRows<3>();
+    exact.bottomRows<3>().noalias() -= (eps_rate_base * rotation_rate) * linear;
+  }
 
-  if (!rho.allFinite() || !jacobian.allFinite()) return false;
+  if (!rho.allFinite() || !decoupled.allFinite() || !exact.allFinite()) return false;
   out.rho = rho;
-  out.jacobian = jacobian;
-  out.jacobian_decoupled.topRows<3>() = jacobian.topRows<3>();
-  out.jacobian_decoupled.bottomRows<3>() = eps_rate_base * angular;
+  out.jacobian = exact;
+  out.jacobian_decoupled = decoupled;
   out.desired_rotation = desired;
   out.desired_rotation_rate = rotation_rate;
   out.eps_rate = eps_rate_base;
@@ -76,6 +80,17 @@ bool computeSurfaceCoordinates(const model::Transform& tcp_pose,
   const double cos_axis = std::clamp(-n.dot(tcp_pose.rotation.col(2)), -1.0, 1.0);
   out.axis_misalignment_rad = std::acos(cos_axis);
   return true;
+}
+
+Vector6 surfaceRate(const SurfaceCoordinates& coordinates, const surface::SurfacePoint& point,
+                    const Vector3& tcp_velocity, const Vector3& tcp_angular_velocity) {
+  Vector6 rate;
+  rate.head<2>().noalias() = point.ds_dp * tcp_velocity;
+  rate(2) = point.dd_dp.dot(tcp_velocity);
+  rate.tail<3>().noalias() =
+      coordinates.eps_rate *
+      (tcp_angular_velocity - coordinates.desired_rotation_rate * tcp_velocity);
+  return rate;
 }
 
 }  // namespace ius::controller

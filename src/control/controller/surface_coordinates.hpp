@@ -33,10 +33,17 @@ struct SurfaceCoordinates {
 Matrix3 desiredProbeRotation(const Matrix3& surface_frame, double psi);
 
 // Fills rho, J_rho and the quantities above. Needs point.valid; returns false (and leaves `out`
-// unchanged) when the point is invalid or a value is not finite.
+// unchanged) when the point is invalid or a value is not finite. Without exact_jacobian the
+// exact J_rho is not formed (out.jacobian is zero): a controller on the decoupled rows gets
+// rhodot from surfaceRate instead.
 bool computeSurfaceCoordinates(const model::Transform& tcp_pose,
                                const model::Jacobian& tcp_jacobian,
                                const surface::SurfacePoint& point, double psi,
-                               SurfaceCoordinates& out);
+                               SurfaceCoordinates& out, bool exact_jacobian = true);
+
+// The exact rhodot = J_rho qdot from the TCP's linear and angular velocity, without J_rho:
+// (ds/dp v, dd/dp . v, E (omega - W_d v)).
+Vector6 surfaceRate(const SurfaceCoordinates& coordinates, const surface::SurfacePoint& point,
+                    const Vector3& tcp_velocity, const Vector3& tcp_angular_velocity);
 
 }  // namespace ius::controller
