@@ -148,7 +148,10 @@ TEST_CASE("near and at singular configurations the torques stay finite and bound
     REQUIRE(controllerStep(cm, data, input, out) == StepStatus::kOk);
     INFO("offset " << offset << " tau " << out.tau_unlimited.transpose());
     REQUIRE(out.tau_unlimited.allFinite());
-    CHECK(data.task_damping.allFinite());
+    Matrix6 inertia, damping;
+    data.task_impedance_solver.matrices(inertia, damping);
+    CHECK(inertia.allFinite());
+    CHECK(damping.allFinite());
     largest = std::max(largest, out.tau_unlimited.cwiseAbs().maxCoeff());
     if (offset == 0.0) floored_at_singularity = out.singular_directions;
   }
@@ -308,4 +311,43 @@ TEST_CASE("the decoupled eps rows map the probe's own angular velocity, the exac
       c.eps_rate * c.desired_rotation_rate * data.tcp_jacobian.topRows<3>();
   CHECK((c.jacobian.bottomRows<3>() - (own - turning)).norm() < 1e-12);
   CHECK(turning.norm() > 1e-3);
+}
+
+TEST_CASE("a zero surface stiffness takes the two-solver path, continuous with the factored one") {
+  // K_s1 = 0 (free sliding along s1) on the two-solver path against a small K_s1 on the factored
+  // one: D = 2 xi (Lambda # K) is continuous in K, so the difference shrinks with K_s1.
+  auto torque = [](double stiffness_s1, bool& factored_filled_matrices) {
+    ControllerModel cm = boardController();
+    cm.surface_stiffness(0) = stiffness_s1;
+    // The two paths floor different eigenvalues (ControllerModel::mobility_floor): away from a
+    // singularity neither floor may act.
+    cm.mobility_floor = 1e-12;
+    ControllerData data;
+    initControllerData(cm, data);
+    ControllerInput input;
+    input.mode = ControlMode::kSurfaceImpedance;
+    input.q = cm.posture;
+    input.q(1) += 0.1;
+    input.qdot << 0.05, -0.1, 0.08, 0.1, -0.05, 0.1, 0.02;
+    const testing::AnalyticPlane plane = planeBelow(cm, input.q, 0.01);
+    updateKinematics(cm, data, input.q);
+    const surface::SurfacePoint point = plane.query(data.tcp_pose.translation);
+    input.surface_point = &point;
+    input.surface.position << point.s.x() + 0.004, point.s.y() - 0.003, 0.005;
+    input.surface.velocity << 0.01, 0.0, 0.0;
+    ControllerOutput out;
+    REQUIRE(controllerStep(cm, data, input, out) == StepStatus::kOk);
+    CHECK(out.singular_directions == 0);
+    factored_filled_matrices = data.task_damping.norm() > 0.0;
+    return JointVector(out.tau_unlimited);
+  };
+  bool two_solver_matrices = false, factored_matrices = true;
+  const JointVector free_s1 = torque(0.0, two_solver_matrices);
+  const double far = (torque(1e-2, factored_matrices) - free_s1).norm();
+  const double near = (torque(1e-4, factored_matrices) - free_s1).norm();
+  CHECK(two_solver_matrices);      // the K = 0 path went through the two solvers
+  CHECK_FALSE(factored_matrices);  // K > 0 kept Lambda and D factored
+  CHECK(free_s1.norm() > 1.0);
+  CHECK(near < 0.5 * far);
+  CHECK(near <= 1e-3 * free_s1.norm());
 }

@@ -192,10 +192,12 @@ StepStatus controllerStep(const ControllerModel& model, ControllerData& data,
       }
       data.minv_jt = data.whitened_jt;
       model::solveMassUpperInPlace(data.robot, data.minv_jt);
-      if (model.surface_stiffness.minCoeff() > 0.0) {
-        output.singular_directions = data.task_impedance_solver.compute(
-            data.mobility, model.surface_stiffness, model.surface_damping_ratio,
-            model.mobility_floor, data.task_inertia, data.task_damping);
+      // Every stiffness > 0: Lambda and D stay factored and are applied to vectors.
+      const bool factored = model.surface_stiffness.minCoeff() > 0.0;
+      if (factored) {
+        output.singular_directions =
+            data.task_impedance_solver.update(data.mobility, model.surface_stiffness,
+                                              model.surface_damping_ratio, model.mobility_floor);
       } else {
         // A direction without stiffness has no modal frequency: two solvers instead of one.
         output.singular_directions = data.task_inertia_solver.compute(
@@ -226,8 +228,13 @@ StepStatus controllerStep(const ControllerModel& model, ControllerData& data,
         }
         rate_error.tail<3>() = -data.coordinates.eps_rate * (omega - data.turn_rate_filtered);
       }
-      data.task_force.noalias() = data.task_stiffness * error;
-      data.task_force.noalias() += data.task_damping * rate_error;
+      auto inertiaTimes = [&](const Vector6& x) -> Vector6 {
+        return factored ? data.task_impedance_solver.applyInertia(x) : data.task_inertia * x;
+      };
+      auto dampingTimes = [&](const Vector6& x) -> Vector6 {
+        return factored ? data.task_impedance_solver.applyDamping(x) : data.task_damping * x;
+      };
+      data.task_force = model.surface_stiffness.cwiseProduct(error) + dampingTimes(rate_error);
       data.tau_task.noalias() = j.transpose() * data.task_force;
       // The joint motion the setpoint asks for (dynamically consistent inverse of J): it drives
       // the friction feed-forward, which on the measured velocity would be negative damping.
@@ -238,7 +245,7 @@ StepStatus controllerStep(const ControllerModel& model, ControllerData& data,
       if (model.orientation_jacobian == board::OrientationJacobian::kDecoupled) {
         task_rate_desired.tail<3>() = data.coordinates.eps_rate * data.turn_rate_filtered;
       }
-      const Vector6 task_momentum_desired = data.task_inertia * task_rate_desired;
+      const Vector6 task_momentum_desired = inertiaTimes(task_rate_desired);
       data.qdot_desired.noalias() = data.minv_jt * task_momentum_desired;
 
       // N tau_0 = tau_0 - J^T Lambda J M^-1 tau_0: the posture torque does not disturb the task
@@ -246,7 +253,7 @@ StepStatus controllerStep(const ControllerModel& model, ControllerData& data,
       const JointVector posture_torque = model.nullspace_stiffness * (model.posture - input.q) -
                                          model.nullspace_damping * input.qdot;
       const Vector6 task_acceleration_of_posture = data.minv_jt.transpose() * posture_torque;
-      const Vector6 task_force_of_posture = data.task_inertia * task_acceleration_of_posture;
+      const Vector6 task_force_of_posture = inertiaTimes(task_acceleration_of_posture);
       data.tau_nullspace = posture_torque;
       data.tau_nullspace.noalias() -= j.transpose() * task_force_of_posture;
       tau = data.tau_task + data.tau_nullspace + data.robot.gravity_torque;

@@ -136,8 +136,10 @@ struct ControllerData {
   bool turn_rate_valid = false;                  // false: the next surface cycle restarts it
   Vector6 task_force = Vector6::Zero();          // K (rho_d - rho) + D (rhodot_d - rhodot)
   Matrix6 task_stiffness = Matrix6::Zero();
-  Matrix6 task_inertia = Matrix6::Zero();  // Lambda_rho (regularised)
-  Matrix6 task_damping = Matrix6::Zero();  // D_rho
+  // Lambda_rho (regularised) and D_rho of the two-solver path (a zero surface stiffness); with
+  // every stiffness > 0 they stay factored in task_impedance_solver (matrices() forms them).
+  Matrix6 task_inertia = Matrix6::Zero();
+  Matrix6 task_damping = Matrix6::Zero();
   JointMatrix joint_stiffness = JointMatrix::Zero();
   JointMatrix joint_damping = JointMatrix::Zero();
   // J M^-1 J^T = X^T X with X = L^-1 J^T (M = L L^T): symmetric by construction, and M^-1 J^T =

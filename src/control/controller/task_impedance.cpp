@@ -113,8 +113,8 @@ bool TaskImpedance::jacobiFromWarmStart(const Matrix6& b) {
   return false;
 }
 
-int TaskImpedance::compute(const Matrix6& mobility, const Vector6& stiffness, double damping_ratio,
-                           double mobility_floor, Matrix6& inertia, Matrix6& damping) {
+int TaskImpedance::update(const Matrix6& mobility, const Vector6& stiffness, double damping_ratio,
+                          double mobility_floor) {
   const Vector6 k_sqrt = stiffness.cwiseSqrt();
   b_ = k_sqrt.asDiagonal() * mobility * k_sqrt.asDiagonal();
 
@@ -129,20 +129,36 @@ int TaskImpedance::compute(const Matrix6& mobility, const Vector6& stiffness, do
 
   const double floor = mobility_floor * stiffness.minCoeff();
   int floored = 0;
-  Vector6 inverse_square = Vector6::Zero();
-  Vector6 inverse = Vector6::Zero();
   for (int i = 0; i < kTaskDim; ++i) {
     const double value = values_(i);
     if (!(value >= floor)) ++floored;  // also catches NaN
     const double w2 = value >= floor ? value : floor;
-    inverse_square(i) = 1.0 / w2;
-    inverse(i) = 1.0 / std::sqrt(w2);
+    inverse_square_(i) = 1.0 / w2;
+    damping_modal_(i) = 2.0 * damping_ratio / std::sqrt(w2);
   }
-  // K^1/2 U: both results are K^1/2 U diag(.) U^T K^1/2.
-  scaled_.noalias() = k_sqrt.asDiagonal() * vectors_;
-  inertia.noalias() = scaled_ * inverse_square.asDiagonal() * scaled_.transpose();
-  damping.noalias() =
-      (2.0 * damping_ratio) * (scaled_ * inverse.asDiagonal() * scaled_.transpose());
+  scaled_.noalias() = k_sqrt.asDiagonal() * vectors_;  // S = K^1/2 U
+  return floored;
+}
+
+Vector6 TaskImpedance::applyInertia(const Vector6& x) const {
+  const Vector6 modal = inverse_square_.cwiseProduct(scaled_.transpose() * x);
+  return scaled_ * modal;
+}
+
+Vector6 TaskImpedance::applyDamping(const Vector6& x) const {
+  const Vector6 modal = damping_modal_.cwiseProduct(scaled_.transpose() * x);
+  return scaled_ * modal;
+}
+
+void TaskImpedance::matrices(Matrix6& inertia, Matrix6& damping) const {
+  inertia.noalias() = scaled_ * inverse_square_.asDiagonal() * scaled_.transpose();
+  damping.noalias() = scaled_ * damping_modal_.asDiagonal() * scaled_.transpose();
+}
+
+int TaskImpedance::compute(const Matrix6& mobility, const Vector6& stiffness, double damping_ratio,
+                           double mobility_floor, Matrix6& inertia, Matrix6& damping) {
+  const int floored = update(mobility, stiffness, damping_ratio, mobility_floor);
+  matrices(inertia, damping);
   return floored;
 }
 

@@ -24,7 +24,17 @@ class TaskImpedance {
  public:
   // stiffness: the diagonal of K, every entry > 0 (the caller falls back to the two-solver path
   // otherwise). Returns the number of modes raised to the floor.
-  // mobility: A = J M^-1 J^T (symmetric positive semi-definite).
+  // mobility: A = J M^-1 J^T (symmetric positive semi-definite). Tracks the eigenproblem and
+  // keeps Lambda and D in factored form, S diag(.) S^T with S = K^1/2 U.
+  int update(const Matrix6& mobility, const Vector6& stiffness, double damping_ratio,
+             double mobility_floor);
+  // Lambda x and D x from the factors (72 multiply-adds each instead of forming the matrices:
+  // the RT law only ever needs them applied to vectors).
+  Vector6 applyInertia(const Vector6& x) const;
+  Vector6 applyDamping(const Vector6& x) const;
+  // Lambda and D as matrices, from the last update.
+  void matrices(Matrix6& inertia, Matrix6& damping) const;
+  // update, then matrices.
   int compute(const Matrix6& mobility, const Vector6& stiffness, double damping_ratio,
               double mobility_floor, Matrix6& inertia, Matrix6& damping);
 
@@ -43,9 +53,11 @@ class TaskImpedance {
   Eigen::SelfAdjointEigenSolver<Matrix6> solver_{kTaskDim};
   Matrix6 b_ = Matrix6::Zero();
   Matrix6 rotated_ = Matrix6::Zero();
-  Matrix6 vectors_ = Matrix6::Identity();  // U, the tracked eigenvectors
-  Vector6 values_ = Vector6::Zero();       // W^2
-  Matrix6 scaled_ = Matrix6::Zero();
+  Matrix6 vectors_ = Matrix6::Identity();     // U, the tracked eigenvectors
+  Vector6 values_ = Vector6::Zero();          // W^2
+  Matrix6 scaled_ = Matrix6::Zero();          // S = K^1/2 U
+  Vector6 inverse_square_ = Vector6::Zero();  // W^-2 (floored): Lambda = S W^-2 S^T
+  Vector6 damping_modal_ = Vector6::Zero();   // 2 xi W^-1: D = S (2 xi W^-1) S^T
   bool warm_ = false;
   int last_sweeps_ = 0;
   bool last_cold_ = true;
