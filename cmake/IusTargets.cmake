@@ -19,3 +19,13 @@ function(ius_add_test name)
                                              IUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   catch_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}")
 endfunction()
+
+# Sources of the RT control step (FK, dynamics, surface query, law, safety monitor): -O3 in
+# Release, where unrolling and vectorising their fixed-size loops cut control_step by ~10% on
+# these machines (still no -march: the binary runs on any x86-64). GCC 12 at -O3 reports a false
+# -Wrestrict inside std::string (GCC bug 105329), so that warning is off for them. Call it in the
+# directory that adds the sources (source properties are per directory).
+function(ius_rt_hot_path)
+  set_source_files_properties(${ARGN} PROPERTIES COMPILE_OPTIONS
+    "$<$<CONFIG:Release>:-O3>;$<$<CONFIG:Release>:-Wno-restrict>")
+endfunction()
