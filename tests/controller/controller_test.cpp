@@ -316,7 +316,7 @@ TEST_CASE("the decoupled eps rows map the probe's own angular velocity, the exac
 TEST_CASE("a zero surface stiffness takes the two-solver path, continuous with the factored one") {
   // K_s1 = 0 (free sliding along s1) on the two-solver path against a small K_s1 on the factored
   // one: D = 2 xi (Lambda # K) is continuous in K, so the difference shrinks with K_s1.
-  auto torque = [](double stiffness_s1, bool& factored_filled_matrices) {
+  auto torque = [](double stiffness_s1, bool& filled_matrices) {
     ControllerModel cm = boardController();
     cm.surface_stiffness(0) = stiffness_s1;
     // The two paths floor different eigenvalues (ControllerModel::mobility_floor): away from a
@@ -338,7 +338,7 @@ TEST_CASE("a zero surface stiffness takes the two-solver path, continuous with t
     ControllerOutput out;
     REQUIRE(controllerStep(cm, data, input, out) == StepStatus::kOk);
     CHECK(out.singular_directions == 0);
-    factored_filled_matrices = data.task_damping.norm() > 0.0;
+    filled_matrices = data.task_damping.norm() > 0.0;  // only the two-solver path forms them
     return JointVector(out.tau_unlimited);
   };
   bool two_solver_matrices = false, factored_matrices = true;
