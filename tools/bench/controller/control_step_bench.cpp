@@ -3,6 +3,7 @@
 // The arm sweeps over the dome a few millimetres above it, as during an approach and scan.
 // KDL's kinematics step (kdl_step_ns_median's) is timed on the same thread in alternating blocks
 // of cycles, so that the ratio the issue asks for sees the same machine load on both sides.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -66,9 +67,10 @@ IUS_BENCH(control_step) {
   const int cycles = 40000;
   constexpr int kBlock = 500;  // control cycles, then as many KDL steps, alternately
   ius::testing::KdlReference kdl(context.board, "probe_tcp");
-  std::vector<double> ns, kdl_ns;
+  std::vector<double> ns, kdl_ns, fixed_ns;
   ns.reserve(cycles);
   kdl_ns.reserve(cycles);
+  fixed_ns.reserve(cycles);
   std::size_t allocations = 0;
   // On the thread the step runs on in ius-control: SCHED_FIFO at the board's priority on its
   // CPU, memory locked (each refused setting is a warning, and the figures say so).
@@ -133,6 +135,36 @@ IUS_BENCH(control_step) {
         }
       }
     }
+    // The machine's own tail for this much work: a fixed chain of arithmetic (no memory, no
+    // branches that depend on data) as long as the step's median, timed the same way. Where its
+    // p99.9 matches the step's, the step's tail is the host's (interrupts, a hypervisor), not
+    // the algorithm's.
+    std::vector<double> sorted = ns;
+    const double step_median = ius::bench::median(sorted);
+    auto fixedWork = [](int length) {
+      double x = 1.0;
+      for (int i = 0; i < length; ++i) x = x * 0.999999 + 1e-9;
+      ius::bench::doNotOptimize(x);
+    };
+    int length = 64;
+    for (int attempt = 0; attempt < 24; ++attempt) {
+      std::vector<double> trial;
+      for (int k = 0; k < 200; ++k) {
+        const auto start = Clock::now();
+        fixedWork(length);
+        const auto end = Clock::now();
+        trial.push_back(std::chrono::duration<double, std::nano>(end - start).count());
+      }
+      const double trial_median = ius::bench::median(trial);
+      if (trial_median >= step_median) break;
+      length = static_cast<int>(length * std::max(1.05, std::min(2.0, step_median / trial_median)));
+    }
+    for (int k = 0; k < cycles; ++k) {
+      const auto start = Clock::now();
+      fixedWork(length);
+      const auto end = Clock::now();
+      fixed_ns.push_back(std::chrono::duration<double, std::nano>(end - start).count());
+    }
   });
   thread.join();
   ius::runtime::printRtWarnings(thread.report());
@@ -140,6 +172,9 @@ IUS_BENCH(control_step) {
   ius::bench::report("control_step_ns_median", ius::bench::median(ns), "ns");
   ius::bench::report("control_step_ns_p999", ius::bench::percentile(ns, 0.999), "ns");
   ius::bench::report("control_step_allocs", static_cast<double>(allocations), "count");
+  ius::bench::report("control_step_fixed_work_ns_median", ius::bench::median(fixed_ns), "ns");
+  ius::bench::report("control_step_fixed_work_ns_p999", ius::bench::percentile(fixed_ns, 0.999),
+                     "ns");
   const double kdl_median = ius::bench::median(kdl_ns);
   ius::bench::report("control_step_kdl_step_ns_median", kdl_median, "ns");
   ius::bench::report("control_step_vs_kdl_step_ratio", ius::bench::median(ns) / kdl_median, "x");
