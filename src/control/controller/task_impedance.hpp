@@ -9,11 +9,13 @@
 // which is exactly the D of double diagonalisation (DoubleDiagonalisation<6> of K and Lambda:
 // the geometric mean Lambda # K is what Q diag(sqrt(k0)) Q^T evaluates to), at the cost of one
 // eigenproblem instead of two plus a Cholesky factor. B changes little between 1 kHz cycles, so
-// the eigenvectors of the last cycle nearly diagonalise it: a cyclic Jacobi sweep from them, then
+// the eigenvectors of the last cycle nearly diagonalise it: a Jacobi sweep from them (round-robin
+// order, three independent rotations per round), then
 // a first-order perturbation step (or more sweeps where modes are close), converges to machine
 // precision, and only when it does not (a jump, the first cycle) is Eigen's full solver run. Near a
 // singularity the modes whose W^2 falls below mobility_floor * min(K) are raised to it, so Lambda
-// and D stay bounded. Fixed-size, no allocation.
+// and D stay bounded. Lambda and D are kept factored, S diag(.) S^T with S = K^1/2 U, and applied
+// to vectors. Fixed-size, no allocation.
 #include <Eigen/Eigenvalues>
 
 #include "control/controller/controller_types.hpp"
