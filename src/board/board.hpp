@@ -24,6 +24,9 @@ struct Offset {
   Vector3 rpy = Vector3::Zero();
 };
 
+// Rotation from URDF roll-pitch-yaw (fixed axes X, then Y, then Z): Rz(yaw) Ry(pitch) Rx(roll).
+Eigen::Matrix3d rotationFromRpy(const Vector3& rpy);
+
 // A rigid body attached to the flange (probe, camera, F/T sensor, clamp).
 struct Payload {
   std::string name;

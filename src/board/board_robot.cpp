@@ -1,9 +1,18 @@
 #include <filesystem>
 
+#include <Eigen/Geometry>
+
 #include "board/board_error.hpp"
 #include "board/board_sections.hpp"
 
 namespace ius::board {
+
+Eigen::Matrix3d rotationFromRpy(const Vector3& rpy) {
+  const Eigen::AngleAxisd roll(rpy.x(), Vector3::UnitX());
+  const Eigen::AngleAxisd pitch(rpy.y(), Vector3::UnitY());
+  const Eigen::AngleAxisd yaw(rpy.z(), Vector3::UnitZ());
+  return (yaw * pitch * roll).toRotationMatrix();
+}
 
 Offset parseOffset(const YamlField& field) {
   field.allowKeys({"xyz", "rpy"});
@@ -27,8 +36,9 @@ Payload parsePayload(const YamlField& field) {
   const auto& i = payload.inertia;
   if (i[0] < 0 || i[1] < 0 || i[2] < 0 || i[0] + i[1] < i[2] || i[1] + i[2] < i[0] ||
       i[0] + i[2] < i[1]) {
-    inertia.fail("[ixx iyy izz ixy ixz iyz] of a physical body (principal moments >= 0, "
-                 "triangle inequality)");
+    inertia.fail(
+        "[ixx iyy izz ixy ixz iyz] of a physical body (principal moments >= 0, "
+        "triangle inequality)");
   }
   if (auto on_ft = field.find("on_ft_sensor")) payload.on_ft_sensor = on_ft->boolean();
   return payload;
@@ -40,7 +50,8 @@ void parseRobot(const YamlField& field, const std::filesystem::path& board_dir, 
   field.allowKeys({"urdf", "base_link", "flange_link", "gravity", "frames", "payloads"});
   const YamlField urdf = field.at("urdf");
   robot.urdf = board_dir / urdf.text();
-  if (!std::filesystem::is_regular_file(robot.urdf)) urdf.fail("a URDF file in " + board_dir.string());
+  if (!std::filesystem::is_regular_file(robot.urdf))
+    urdf.fail("a URDF file in " + board_dir.string());
   robot.base_link = field.at("base_link").text();
   robot.flange_link = field.at("flange_link").text();
   if (auto gravity = field.find("gravity")) robot.gravity = gravity->vector<3>();

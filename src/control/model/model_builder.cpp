@@ -11,13 +11,6 @@
 
 namespace ius::model {
 
-Matrix3 rotationFromRpy(const Vector3& rpy) {
-  const Eigen::AngleAxisd roll(rpy.x(), Vector3::UnitX());
-  const Eigen::AngleAxisd pitch(rpy.y(), Vector3::UnitY());
-  const Eigen::AngleAxisd yaw(rpy.z(), Vector3::UnitZ());
-  return (yaw * pitch * roll).toRotationMatrix();
-}
-
 namespace {
 
 Transform fromUrdfPose(const urdf::Pose& pose) {

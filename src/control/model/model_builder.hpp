@@ -30,7 +30,7 @@ Model buildModel(const ChainSpec& spec);
 ChainSpec chainSpecFromBoard(const board::Board& board);
 Model buildModel(const board::Board& board);
 
-// Rotation from URDF roll-pitch-yaw (fixed axes X, then Y, then Z).
-Matrix3 rotationFromRpy(const Vector3& rpy);
+// Rotation from URDF roll-pitch-yaw (fixed axes X, then Y, then Z): the board's.
+using board::rotationFromRpy;
 
 }  // namespace ius::model

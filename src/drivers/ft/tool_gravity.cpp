@@ -18,11 +18,7 @@ ToolGravity::ToolGravity(const board::Board& board, const Eigen::Vector3d& gravi
   if (mass_kg_ <= 0.0) return;
   // The CoM from flange into sensor coordinates: x_s = R^T (x_f - t).
   const board::Offset& mount = board.ft->on_flange;
-  const Eigen::Matrix3d rotation = (Eigen::AngleAxisd(mount.rpy.z(), Eigen::Vector3d::UnitZ()) *
-                                    Eigen::AngleAxisd(mount.rpy.y(), Eigen::Vector3d::UnitY()) *
-                                    Eigen::AngleAxisd(mount.rpy.x(), Eigen::Vector3d::UnitX()))
-                                       .toRotationMatrix();
-  com_in_sensor_ = rotation.transpose() * (moment / mass_kg_ - mount.xyz);
+  com_in_sensor_ = board::rotationFromRpy(mount.rpy).transpose() * (moment / mass_kg_ - mount.xyz);
 }
 
 Wrench ToolGravity::inSensorFrame(const Eigen::Matrix3d& sensor_rotation) const noexcept {

@@ -16,16 +16,9 @@ namespace {
 constexpr int kDof = board::kArmDof;
 constexpr const char* kVfsName = "board_robot.urdf";
 
-Eigen::Matrix3d rotationFromRpy(const Eigen::Vector3d& rpy) {  // URDF: fixed X, then Y, then Z
-  return (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
-          Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
-      .toRotationMatrix();
-}
-
 Eigen::Isometry3d isometry(const board::Offset& offset) {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-  pose.linear() = rotationFromRpy(offset.rpy);
+  pose.linear() = board::rotationFromRpy(offset.rpy);
   pose.translation() = offset.xyz;
   return pose;
 }
