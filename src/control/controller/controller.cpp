@@ -145,6 +145,7 @@ StepStatus controllerStep(const ControllerModel& model, ControllerData& data,
   ControlMode applied = input.mode;
   StepStatus status = StepStatus::kOk;
   JointVector& tau = output.tau;
+  const bool exact_eps_rows = model.orientation_jacobian == board::OrientationJacobian::kExact;
   if (!data.mass_ok && applied != ControlMode::kGravityCompensation) {
     applied = ControlMode::kGravityCompensation;
     status = StepStatus::kMassNotPositive;
@@ -153,8 +154,7 @@ StepStatus controllerStep(const ControllerModel& model, ControllerData& data,
     const bool ok =
         input.surface_point != nullptr &&
         computeSurfaceCoordinates(data.tcp_pose, data.tcp_jacobian, *input.surface_point,
-                                  input.surface.psi, data.coordinates,
-                                  model.orientation_jacobian == board::OrientationJacobian::kExact);
+                                  input.surface.psi, data.coordinates, exact_eps_rows);
     if (!ok) {
       applied = ControlMode::kGravityCompensation;
       status = StepStatus::kNoSurfacePoint;
@@ -181,9 +181,8 @@ StepStatus controllerStep(const ControllerModel& model, ControllerData& data,
       break;
     }
     case ControlMode::kSurfaceImpedance: {
-      const TaskJacobian& j = model.orientation_jacobian == board::OrientationJacobian::kExact
-                                  ? data.coordinates.jacobian
-                                  : data.coordinates.jacobian_decoupled;
+      const TaskJacobian& j =
+          exact_eps_rows ? data.coordinates.jacobian : data.coordinates.jacobian_decoupled;
       data.whitened_jt = j.transpose();
       model::solveMassLowerInPlace(data.robot, data.whitened_jt);
       data.mobility.setZero();  // X^T X as a sum of outer products of X's rows (vectorised)
@@ -215,7 +214,7 @@ StepStatus controllerStep(const ControllerModel& model, ControllerData& data,
       error.tail<3>() = -data.coordinates.rho.tail<3>();  // eps_d = 0: R_d itself is commanded
       Vector6 rate_error;
       rate_error.head<3>() = input.surface.velocity - data.rho_dot.head<3>();
-      if (model.orientation_jacobian == board::OrientationJacobian::kExact) {
+      if (exact_eps_rows) {
         rate_error.tail<3>() = -data.rho_dot.tail<3>();
       } else {
         const Vector3 turn_rate = data.coordinates.desired_rotation_rate * tcp_velocity;
@@ -242,7 +241,7 @@ StepStatus controllerStep(const ControllerModel& model, ControllerData& data,
       task_rate_desired.head<3>() = input.surface.velocity;
       // Decoupled eps rows see the probe's own rotation: following the surface is a rotation
       // at the surface's turning rate.
-      if (model.orientation_jacobian == board::OrientationJacobian::kDecoupled) {
+      if (!exact_eps_rows) {
         task_rate_desired.tail<3>() = data.coordinates.eps_rate * data.turn_rate_filtered;
       }
       const Vector6 task_momentum_desired = inertiaTimes(task_rate_desired);
