@@ -40,7 +40,7 @@ class TaskImpedance {
   int compute(const Matrix6& mobility, const Vector6& stiffness, double damping_ratio,
               double mobility_floor, Matrix6& inertia, Matrix6& damping);
 
-  // How the last compute solved the eigenproblem.
+  // How the last update solved the eigenproblem.
   int lastSweeps() const { return last_sweeps_; }  // Jacobi sweeps from the warm start
   bool lastWasCold() const { return last_cold_; }  // the full solver ran
   void forgetWarmStart() { warm_ = false; }
