@@ -228,7 +228,7 @@ TEST_CASE("the reflex retreat pulls the probe back along the normal, holding ori
 }
 
 TEST_CASE(
-    "shared kinematics for this q give the monitor's own result; for another q they are ignored") {
+    "shared kinematics for this q give the monitor's own result, for another q they are ignored") {
   // Three monitors through the same retreat while the arm moves: one computes its own kinematics,
   // one is given this cycle's, one is given a stale set (another q).
   Rig own, shared, stale;
@@ -336,4 +336,89 @@ TEST_CASE("bad limits are refused at start-up by field name") {
   board.limits.joints.braking_decel(2) = 0.0;
   CHECK_THROWS_WITH(makeSafetyModel(board, testing::simModel()),
                     Catch::Contains("braking_decel[2]"));
+}
+
+// Issue 10 item 6: a stale or saturated reading must not switch force monitoring off.
+TEST_CASE("a stale F/T reading with 10 N is an F/T-age event, not a silent skip") {
+  Rig rig;
+  rig.input.ft_expected = true;
+  rig.step();
+  rig.input.ft_valid = false;  // the driver marks the reading stale
+  rig.input.force = Vector3(0, 0, 10.0);
+  rig.input.stamps.ft_s = rig.input.time_s - 0.5;
+  SafetyOutput out;
+  safetyStep(rig.model, rig.data, rig.input, out);
+  CHECK(out.state == SafetyState::kStop1);
+  CHECK(rig.data.cause == Watch::kFtAge);
+  CHECK(rig.data.log.newest().value == Approx(0.5));
+}
+
+TEST_CASE("a saturated F/T reading is a force-limit event with the reading as its value") {
+  Rig rig;
+  rig.input.ft_expected = true;
+  rig.step();
+  rig.input.ft_valid = false;
+  rig.input.ft_saturated = true;
+  rig.input.force = Vector3(0, 0, 145.0);
+  SafetyOutput out;
+  safetyStep(rig.model, rig.data, rig.input, out);
+  CHECK(out.state == SafetyState::kRetreat);
+  CHECK(rig.data.cause == Watch::kFtSaturated);
+  CHECK(rig.data.log.newest().value == Approx(145.0));
+}
+
+TEST_CASE("an F/T sensor that never answers trips its age watch counted from the first cycle") {
+  Rig rig;
+  rig.input.ft_expected = true;
+  rig.input.ft_valid = false;
+  SafetyOutput out;
+  int cycles = 0;
+  while (out.state == SafetyState::kNormal && cycles < 100) {
+    rig.input.stamps.ft_s = 0.0;  // never received
+    safetyStep(rig.model, rig.data, rig.input, out);
+    rig.input.time_s += rig.model.period_s;
+    rig.input.stamps.joints_s = rig.input.stamps.joints_newest_s = rig.input.time_s;
+    rig.input.stamps.command_s = rig.input.stamps.mesh_s = rig.input.time_s;
+    ++cycles;
+  }
+  CHECK(rig.data.cause == Watch::kFtAge);
+  // The board's F/T age limit is 5 ms: the watch fires on the first cycle past it, not at once.
+  CHECK(cycles == 7);
+}
+
+TEST_CASE("command and mesh age are watched in surface mode only") {
+  Rig rig;
+  rig.input.surface_mode = false;
+  rig.model.limits.input_age_s.mesh = 0.1;
+  rig.step();
+  rig.input.stamps.command_s = rig.input.time_s - 0.6;  // the limit is 0.5 s
+  rig.input.stamps.mesh_s = rig.input.time_s - 0.6;     // and 0.1 s here
+  SafetyOutput out;
+  safetyStep(rig.model, rig.data, rig.input, out);
+  CHECK(out.state == SafetyState::kNormal);
+  rig.input.surface_mode = true;
+  safetyStep(rig.model, rig.data, rig.input, out);
+  CHECK(out.state == SafetyState::kStop1);
+  CHECK((rig.data.cause == Watch::kCommandAge || rig.data.cause == Watch::kMeshAge));
+}
+
+TEST_CASE("an operator stop is a category-1 stop: damped, then torque off, latched until reset") {
+  Rig rig;
+  rig.input.surface_mode = false;
+  rig.step();
+  rig.input.operator_stop = true;
+  SafetyOutput out = rig.step();
+  rig.input.operator_stop = false;
+  CHECK(out.state == SafetyState::kStop1);
+  CHECK(rig.data.cause == Watch::kOperatorStop);
+  CHECK(out.torque_enabled);  // the braking phase
+  const int braking_cycles = static_cast<int>(rig.model.limits.stop1_duration_s / rig.model.period_s);
+  for (int i = 0; i < braking_cycles + 2; ++i) out = rig.step();
+  CHECK_FALSE(out.torque_enabled);
+  CHECK(out.tau.isZero());
+  CHECK(out.state == SafetyState::kStop1);  // still latched with nothing violated
+  safetyReset(rig.data, rig.input.cycle);
+  out = rig.step();
+  CHECK(out.state == SafetyState::kNormal);
+  CHECK(out.torque_enabled);
 }

@@ -83,7 +83,9 @@ const char* toString(Watch watch) {
       "contact_force_warn", "contact_force", "total_force", "probe_speed", "joint_position",
       "joint_velocity",     "joint_torque",  "workspace",   "keep_out",    "penetration",
       "orientation",        "joints_age",    "joint_lost",  "ft_age",      "mesh_age",
-      "command_age",        "overrun",       "non_finite",  "reset"};
+      "command_age",        "overrun",       "non_finite",  "ft_saturated", "operator_stop",
+      "reset"};
+  static_assert(sizeof(kNames) / sizeof(kNames[0]) == kWatchCount + 1);
   return kNames[static_cast<std::size_t>(watch)];
 }
 
@@ -119,6 +121,9 @@ std::array<Reaction, kWatchCount> defaultReactions() {
   r[slot(Watch::kCommandAge)] = Reaction::kStop1;
   r[slot(Watch::kOverrun)] = Reaction::kStop0;  // the loop itself cannot be trusted to brake
   r[slot(Watch::kNonFinite)] = Reaction::kStop0;
+  // A saturated sensor is a force-limit event: the force is at least the range, above every limit.
+  r[slot(Watch::kFtSaturated)] = Reaction::kRetreat;
+  r[slot(Watch::kOperatorStop)] = Reaction::kStop1;
   return r;
 }
 
@@ -174,6 +179,7 @@ void initSafetyData(const SafetyModel&, SafetyData& data) {
   data.active.fill(false);
   data.consecutive_overruns = 0;
   data.has_previous = false;
+  data.started = false;
   data.log.clear();
 }
 
@@ -191,6 +197,11 @@ SafetyState safetyStep(const SafetyModel& model, SafetyData& data, const SafetyI
   const board::Limits& limits = model.limits;
   std::array<bool, kWatchCount> now_active{};
   Evaluation eval(model, data, input, now_active);
+  if (!data.started) {
+    data.started = true;
+    data.start_time_s = input.time_s;
+  }
+  eval.check(Watch::kOperatorStop, input.operator_stop, 1.0, 0.0);
   const bool finite = input.q.allFinite() && input.qdot.allFinite() &&
                       input.tau_command.allFinite() && (!input.ft_valid || input.force.allFinite());
   eval.check(Watch::kNonFinite, !finite, 0.0, 0.0);
@@ -227,6 +238,9 @@ SafetyState safetyStep(const SafetyModel& model, SafetyData& data, const SafetyI
       eval.check(Watch::kTotalForce, total > limits.force.total_limit_n, total,
                  limits.force.total_limit_n);
     }
+    // At its range the sensor no longer measures: the force is at least that, above the limit.
+    eval.check(Watch::kFtSaturated, input.ft_saturated, input.force.norm(),
+               limits.force.total_limit_n);
     const double speed = tcp_velocity.norm();
     eval.check(Watch::kProbeSpeed, speed > limits.probe_speed_max_m_s, speed,
                limits.probe_speed_max_m_s);
@@ -284,9 +298,16 @@ SafetyState safetyStep(const SafetyModel& model, SafetyData& data, const SafetyI
   if (input.time_s - newest_joint_s <= ages.joints) {
     age(Watch::kJointLost, input.stamps.joints_s, ages.joints);
   }
-  if (input.ft_valid) age(Watch::kFtAge, input.stamps.ft_s, ages.ft);
-  if (input.surface_mode) age(Watch::kMeshAge, input.stamps.mesh_s, ages.mesh);
-  age(Watch::kCommandAge, input.stamps.command_s, ages.command);
+  // An input never received (stamp 0) is as old as the monitor: a sensor that never answers
+  // trips too, one age limit after the monitor's first cycle.
+  const auto since_start = [&](double stamp) { return stamp > 0.0 ? stamp : data.start_time_s; };
+  if (input.ft_expected || input.ft_valid) age(Watch::kFtAge, since_start(input.stamps.ft_s), ages.ft);
+  // The surface and the operator's supervision matter while the probe is driven on the surface:
+  // a hold or a gravity mode needs neither a fresh mesh nor a live client.
+  if (input.surface_mode) {
+    age(Watch::kMeshAge, since_start(input.stamps.mesh_s), ages.mesh);
+    age(Watch::kCommandAge, since_start(input.stamps.command_s), ages.command);
+  }
   data.consecutive_overruns = input.overrun ? data.consecutive_overruns + 1 : 0;
   eval.check(Watch::kOverrun, data.consecutive_overruns > limits.overrun_cycles_max,
              data.consecutive_overruns, limits.overrun_cycles_max);

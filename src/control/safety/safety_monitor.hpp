@@ -66,13 +66,18 @@ struct SafetyInput {
   JointVector q = JointVector::Zero();  // measured
   JointVector qdot = JointVector::Zero();
   JointVector tau_command = JointVector::Zero();  // from the controller
-  bool ft_valid = false;
+  // The board has an F/T sensor: its age is watched whatever the reading's state (a stale or
+  // never-received reading is an F/T-age event, counted from the monitor's first cycle).
+  bool ft_expected = false;
+  bool ft_valid = false;      // the reading is fresh and within range: the force checks use it
+  bool ft_saturated = false;  // the reading is at the sensor's range: a force-limit event
   Vector3 force = Vector3::Zero();  // measured contact force on the probe, base frame, N
   // The surface query at the TCP (nullptr or !valid when there is no mesh).
   const surface::SurfacePoint* surface_point = nullptr;
   bool surface_mode = false;  // the controller is in surface impedance (orientation, mesh age)
-  InputStamps stamps;
+  InputStamps stamps;  // command_s and mesh_s are watched in surface mode only
   bool overrun = false;  // the previous cycle missed its deadline
+  bool operator_stop = false;  // the operator asked for a stop: category 1, latched until reset
   // Optional: forwardKinematics and computeGravity of the same robot model, done this cycle
   // (controller::updateKinematics does both). Used only if its q equals q.
   const model::Data* kinematics = nullptr;
@@ -96,6 +101,8 @@ struct SafetyData {
   Watch cause = Watch::kReset;             // the watch that latched the current state
   std::array<bool, kWatchCount> active{};  // for recording rising edges only
   int consecutive_overruns = 0;
+  bool started = false;  // the first cycle has run
+  double start_time_s = 0.0;  // its time: inputs never received are aged from here
   double stop1_start_s = 0.0;
   Vector3 retreat_target = Vector3::Zero();
   Matrix3 retreat_rotation = Matrix3::Identity();
