@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 namespace ius::orchestrator {
 
@@ -10,6 +11,9 @@ HoldContactRun runHoldThenContact(const SimSessionOptions& options, const HoldCo
   HoldContactRun run;
   SimSession session(options);
   session.waitUntilSimTime(plan.hold_at_s);
+  // ius-control starts latched (`restarted`, drives disabled): the operator's reset enables
+  // the drives; then hold.
+  run.reset_reply = session.sendCommand("reset");
   run.hold_reply = session.sendCommand("hold");
   session.waitUntilSimTime(plan.hold_sample_at_s);
   const auto held = session.robotState();
@@ -18,6 +22,14 @@ HoldContactRun runHoldThenContact(const SimSessionOptions& options, const HoldCo
     char line[64];
     std::snprintf(line, sizeof(line), "contact %g", *plan.contact_depth_m);
     run.contact_reply = session.sendCommand(line);
+  }
+  const double force_at =
+      plan.force_sample_at_s >= 0.0 ? plan.force_sample_at_s : options.duration_s - 1.0;
+  session.waitUntilSimTime(force_at);
+  run.status_at_force_sample = session.sendCommand("status");
+  const std::size_t key = run.status_at_force_sample.find(" force=");
+  if (key != std::string::npos) {
+    run.contact_force_n = std::atof(run.status_at_force_sample.c_str() + key + 7);
   }
   run.outcome = session.finish();
 

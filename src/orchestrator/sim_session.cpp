@@ -97,7 +97,23 @@ SimSession::SimSession(SimSessionOptions options)
                             " s; its stderr: " + tail(slurp(scratch_.path("sim.err"))));
   }
   clock_ = std::make_unique<can::SharedClock>(clock_name_);
+  startControl();
+  if (options_.keepalive_s > 0) {
+    keepalive_ = std::thread([this] {
+      while (!keepalive_stop_.load()) {
+        try {
+          sendCommandLine(socket_path_, "status", 1.0);
+        } catch (const OrchestratorError&) {
+          // ius-control is down or restarting: the test asserts on that, not this thread.
+        }
+        std::this_thread::sleep_for(std::chrono::duration<double>(options_.keepalive_s));
+      }
+    });
+  }
+}
 
+void SimSession::startControl() {
+  const std::string run = std::to_string(control_starts_++);
   std::vector<std::string> control_args{options_.control_binary,
                                         "--board",
                                         options_.board_dir,
@@ -118,18 +134,37 @@ SimSession::SimSession(SimSessionOptions options)
   if (!options_.control_realtime) control_args.push_back("--no-rt");
   control_args.insert(control_args.end(), options_.control_args.begin(),
                       options_.control_args.end());
-  control_ =
-      ChildProcess::spawn(control_args, scratch_.path("control.out"), scratch_.path("control.err"));
-  if (!waitFor([&] { return ::access(socket_path_.c_str(), F_OK) == 0; },
-               [&] { checkRunning("before its command socket was up"); },
-               options_.wait_timeout_s)) {
+  const std::string suffix = run == "0" ? "" : "." + run;
+  control_ = ChildProcess::spawn(control_args, scratch_.path("control.out" + suffix),
+                                 scratch_.path("control.err" + suffix));
+  // Ready when it answers on its socket (a stale socket file of a killed one does not count).
+  if (!waitFor(
+          [&] {
+            if (::access(socket_path_.c_str(), F_OK) != 0) return false;
+            try {
+              return sendCommandLine(socket_path_, "status", 1.0).rfind("status", 0) == 0;
+            } catch (const OrchestratorError&) {
+              return false;
+            }
+          },
+          [&] { checkRunning("before its command socket was up"); }, options_.wait_timeout_s)) {
     throw OrchestratorError(label(control_) + " did not open its command socket '" + socket_path_ +
                             "' within " + std::to_string(options_.wait_timeout_s) +
-                            " s; its stderr: " + tail(slurp(scratch_.path("control.err"))));
+                            " s; its stderr: " + tail(slurp(scratch_.path("control.err" + suffix))));
   }
 }
 
+void SimSession::restartControl() {
+  startControl();
+}
+
+void SimSession::stopKeepalive() {
+  keepalive_stop_.store(true);
+  if (keepalive_.joinable()) keepalive_.join();
+}
+
 SimSession::~SimSession() {
+  stopKeepalive();
   // The controller first: without it the simulator only waits for its next cycle.
   control_.kill();
   sim_.kill();
@@ -170,10 +205,20 @@ std::optional<ipc::RobotStateSample> SimSession::robotState() const {
 
 SessionOutcome SimSession::finish(double timeout_s) {
   SessionOutcome outcome;
+  // The supervisor ends the run as an operator would: ius-control's category-1 stop (SIGTERM)
+  // against the live plant, then the simulator runs out its duration.
+  if (control_.running()) {
+    try {
+      waitUntilSimTime(options_.duration_s - options_.stop_before_end_s);
+    } catch (const OrchestratorError&) {
+      // A process ended early: collect what there is.
+    }
+  }
+  stopKeepalive();
+  outcome.control_exit = control_.stop(30.0);
   const auto sim_exit = sim_.wait(timeout_s);
   if (!sim_exit) sim_.kill();
   outcome.sim_exit = sim_exit.value_or(-1);
-  outcome.control_exit = control_.stop(30.0);
   outcome.wall_s = wallNowS() - start_wall_s_;
   outcome.sim = Figures::parse(slurp(scratch_.path("sim.out")), "ius-sim stdout");
   outcome.control_stdout = slurp(scratch_.path("control.out"));

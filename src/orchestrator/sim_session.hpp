@@ -5,9 +5,11 @@
 // state channels, command socket) is unique to the session, so sessions can run side by side.
 // The constructor returns once both are ready; destruction kills what still runs and removes
 // the session's temporary directory and shared memory.
+#include <atomic>
 #include <memory>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "ipc/robot_state_channel.hpp"
@@ -32,6 +34,12 @@ struct SimSessionOptions {
   // Run ius-control's RT thread as the board says (SCHED_FIFO, CPU, mlockall); false passes
   // --no-rt (an ordinary thread: tests on a shared machine).
   bool control_realtime = false;
+  // The supervising client's heartbeat: `status` every keepalive_s of wall time while the
+  // session runs (ius-control stops a surface motion whose supervisor fell silent). 0: none.
+  double keepalive_s = 0.02;
+  // finish() stops ius-control (SIGTERM: its category-1 stop) this much simulated time before
+  // ius-sim's end, so the stop runs against a live plant.
+  double stop_before_end_s = 0.6;
 };
 
 struct SessionOutcome {
@@ -67,6 +75,14 @@ class SimSession {
   // collects both exit codes, figures and outputs. Call once.
   SessionOutcome finish(double timeout_s = 300.0);
 
+  // The processes, for fault injection (signals, kill -9).
+  ChildProcess& control() { return control_; }
+  ChildProcess& sim() { return sim_; }
+  // Starts ius-control again (after it was killed or stopped), as the constructor did.
+  void restartControl();
+  // Ends the keepalive (a supervisor that fell silent).
+  void stopKeepalive();
+
   const std::string& clockName() const { return clock_name_; }
   const std::string& socketPath() const { return socket_path_; }
   const std::string& dir() const { return scratch_.dir(); }
@@ -74,6 +90,7 @@ class SimSession {
  private:
   // Throws naming the binary, its exit code and its stderr if either process has ended.
   void checkRunning(const std::string& context);
+  void startControl();
 
   ScratchSpace scratch_;  // first member: removed last, after the processes are gone
   SimSessionOptions options_;
@@ -82,6 +99,9 @@ class SimSession {
   std::unique_ptr<can::SharedClock> clock_;
   ChildProcess sim_;
   ChildProcess control_;
+  int control_starts_ = 0;
+  std::atomic<bool> keepalive_stop_{false};
+  std::thread keepalive_;
 };
 
 }  // namespace ius::orchestrator

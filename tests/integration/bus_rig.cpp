@@ -46,14 +46,32 @@ BusRig::BusRig(const board::Board& board, const BusRigOptions& options)
   sim_ = std::make_unique<sim::BusSimulator>(
       board_, clock_, [this](std::int64_t t) { clock_.set(t); }, sim_options);
 
+  options_ = options;
+  // The mesh perception would publish: the same phantom, handed over through the slot.
+  slot_.publish(surface_);
+  restartControl();
+}
+
+void BusRig::restartControl() {
+  core_.reset();
+  io_.reset();
   apps::CanRobotIoOptions io_options;
   io_options.clock = &clock_;
   io_options.bus_prefix = prefix_;
-  io_options.fault_spec = options.control_faults;
+  io_options.fault_spec = options_.control_faults;
   io_ = std::make_unique<apps::CanRobotIo>(board_, io_options);
-  // The mesh perception would publish: the same phantom, handed over through the slot.
-  slot_.publish(surface_);
   core_ = std::make_unique<apps::ControlCore>(board_, &slot_);
+  output_ = apps::CoreOutput{};
+  deferred_ready_ = false;
+}
+
+runtime::CommandResult BusRig::command(runtime::Command command) {
+  command.sequence = ++sequence_;
+  const apps::ApplyOutcome outcome = core_->apply(command);
+  if (!outcome.pending) return outcome.result;
+  for (int c = 0; c < 2000 && !deferred_ready_; ++c) cycle();
+  deferred_ready_ = false;
+  return deferred_;
 }
 
 BusRig::~BusRig() {
@@ -65,13 +83,18 @@ BusRig::~BusRig() {
   }
 }
 
-bool BusRig::startup(int max_ms) {
+bool BusRig::startup(int max_ms, bool reset) {
   for (int ms = 0; ms < max_ms; ++ms) {
     const canopen::StartupStatus s = io_->startup();
     if (s == canopen::StartupStatus::kFailed) {
       throw std::runtime_error("rig: start-up failed: " + io_->startupError());
     }
     if (s == canopen::StartupStatus::kReady) {
+      for (int c = 0; c < 20; ++c) cycle();  // feedback flowing, the core still latched
+      if (!reset) return true;
+      runtime::Command reset_command;
+      reset_command.type = runtime::CommandType::kReset;
+      if (command(reset_command).refusal != runtime::Refusal::kNone) return false;
       // The drives go to Operation Enabled through the cycle.
       for (int c = 0; c < 200; ++c) {
         cycle();
@@ -90,8 +113,14 @@ bool BusRig::startup(int max_ms) {
 void BusRig::controlSide() {
   const bool ok = io_->read(state_);
   // The same input as ControlLoop builds (the I/O's clock is the rig's shared clock).
-  core_->step(apps::coreInputFromIo(*io_, state_, ok, cycle_), output_);
+  apps::CoreInput in = apps::coreInputFromIo(*io_, state_, ok, cycle_);
+  if (client_alive_) command_stamp_s_ = in.time_s;
+  in.command_stamp_s = command_stamp_s_;
+  core_->step(in, output_);
+  if (output_.request_tare) io_->tareFt();
+  if (output_.request_enable) io_->enableTorque();
   if (!output_.torque_enabled) io_->disableTorque();
+  if (core_->takeDeferredResult(deferred_)) deferred_ready_ = true;
   io_->sendTorque(output_.tau);
 }
 

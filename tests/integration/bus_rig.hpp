@@ -8,6 +8,7 @@
 
 #include "apps/control/can_robot_io.hpp"
 #include "apps/control/control_core.hpp"
+#include "control/runtime/command_result.hpp"
 #include "board/board.hpp"
 #include "control/surface/surface_slot.hpp"
 #include "drivers/can/clock.hpp"
@@ -27,8 +28,16 @@ class BusRig {
   BusRig(const board::Board& board, const BusRigOptions& options);
   ~BusRig();
 
-  // Brings the masters up; true when every drive is in Operation Enabled within max_ms.
-  bool startup(int max_ms = 3000);
+  // Brings the masters up and, with `reset`, sends the operator's reset (the core starts
+  // latched `restarted`); true when every drive is in Operation Enabled within max_ms.
+  bool startup(int max_ms = 3000, bool reset = true);
+  // An operator command as ControlLoop applies it: the result, after the cycles a deferred
+  // one (reset) takes.
+  runtime::CommandResult command(runtime::Command command);
+  // A restarted ius-control: new CAN I/O and core on the same buses and plant.
+  void restartControl();
+  // The supervising client's heartbeat (on by default): off, the command age grows.
+  void setClientAlive(bool alive) { client_alive_ = alive; }
   // One control period.
   void cycle();
   void runFor(double seconds);
@@ -64,6 +73,12 @@ class BusRig {
   apps::CoreOutput output_;
   std::int64_t period_ns_ = 1000000;
   std::int64_t cycle_ = 0;
+  std::uint64_t sequence_ = 0;
+  bool client_alive_ = true;
+  double command_stamp_s_ = 0.0;
+  bool deferred_ready_ = false;
+  runtime::CommandResult deferred_;
+  BusRigOptions options_;
 };
 
 }  // namespace ius::integration

@@ -23,6 +23,13 @@ board::Board simBoard() {
   return board;
 }
 
+// Safety events other than the operator's own resets (the rig's start-up sends one).
+std::size_t faultEvents(const safety::EventLog& log) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < log.size(); ++i) n += log[i].watch != safety::Watch::kReset;
+  return n;
+}
+
 runtime::Command contactCommand(double d) {
   runtime::Command c;
   c.type = runtime::CommandType::kContact;
@@ -45,7 +52,7 @@ TEST_CASE("bus lockstep: hold, then contact on the dome for 10 simulated seconds
   CHECK(hold_error < 0.005);
   CHECK(rig.sim().plant().state().contact.samples_in_contact == 0);
   // Contact: 4 mm into the tissue along the normal at the probe's own (s1, s2).
-  REQUIRE(rig.core().apply(contactCommand(-0.004)));
+  REQUIRE(rig.command(contactCommand(-0.004)).refusal == runtime::Refusal::kNone);
   double force = 0.0;
   while (rig.timeS() - t0 < 10.0) {
     rig.cycle();
@@ -53,7 +60,7 @@ TEST_CASE("bus lockstep: hold, then contact on the dome for 10 simulated seconds
   }
   std::printf("bus lockstep: hold error %.2e rad, contact force %.3f N (true %.3f N)\n", hold_error,
               force, rig.sim().plant().state().contact.force.norm());
-  if (rig.core().safetyData().log.size() > 0) {
+  if (faultEvents(rig.core().safetyData().log) > 0) {
     const auto& e = rig.core().safetyData().log.newest();
     std::printf("safety: %s cause %s at cycle %lld\n",
                 safety::toString(rig.core().safetyData().state), safety::toString(e.watch),
@@ -62,7 +69,7 @@ TEST_CASE("bus lockstep: hold, then contact on the dome for 10 simulated seconds
   }
   CHECK(force > 0.3);
   CHECK(rig.sim().plant().state().contact.force.norm() > 0.3);
-  CHECK(rig.core().safetyData().log.size() == 0);
+  CHECK(faultEvents(rig.core().safetyData().log) == 0);
   CHECK(rig.core().safetyData().state == safety::SafetyState::kNormal);
   CHECK(rig.io().masterEvents() == 0);
   CHECK(rig.sim().allEnabled());
@@ -102,7 +109,7 @@ TEST_CASE("bus lockstep: control holds with 10% frame loss on every control-side
   std::printf("10%% loss: hold error %.2e rad\n", hold_error);
   CHECK(hold_error < 0.005);
   CHECK(rig.core().safetyData().state == safety::SafetyState::kNormal);
-  CHECK(rig.core().safetyData().log.size() == 0);
+  CHECK(faultEvents(rig.core().safetyData().log) == 0);
   CHECK(rig.sim().allEnabled());
 }
 

@@ -42,15 +42,24 @@ void checkRun(const HoldContactRun& run, double duration) {
   REQUIRE(sim.has("sim_time_s"));
   CHECK(sim.number("sim_time_s") == Approx(duration));
   REQUIRE(control.has("safety_events"));
-  CHECK(control.number("safety_events") == 0);
+  // The operator's reset at the start and the category-1 stop of the SIGTERM at the end are the
+  // only safety events; nothing tripped in between.
+  CHECK(control.number("safety_events") == 2);
+  CHECK(run.outcome.control_stdout.find("safety_event reset") != std::string::npos);
+  CHECK(run.outcome.control_stdout.find("safety_event operator_stop") != std::string::npos);
   CHECK(control.number("master_events") == 0);
-  CHECK(control.text("safety_state") == "normal");
+  CHECK(control.text("safety_state") == "stop1");
+  CHECK(run.outcome.control_stderr.find("category-1 stop done, torque off") != std::string::npos);
+  CHECK(sim.number("sim_brakes") == 1);  // the stop ended with the brakes holding the arm
+  CHECK(run.reset_reply.rfind("ok reset", 0) == 0);
+  CHECK(run.status_at_force_sample.find("state=normal") != std::string::npos);
+  CHECK(run.status_at_force_sample.find("drives=enabled") != std::string::npos);
   CHECK(run.hold_error_rad < 0.005);
   // Step overruns are wall-clock figures (reported, asserted by the bench, not here).
   std::printf(
-      "multi-process: hold error %.2e rad, contact force %s, overruns %s, step max %s, "
+      "multi-process: hold error %.2e rad, contact force %.3f N, overruns %s, step max %s, "
       "wall %s\n",
-      run.hold_error_rad, control.text("contact_force_n").c_str(), control.text("overruns").c_str(),
+      run.hold_error_rad, run.contact_force_n, control.text("overruns").c_str(),
       control.text("step_time_max_us").c_str(), sim.text("sim_wall_s").c_str());
 }
 
@@ -60,12 +69,12 @@ TEST_CASE("multi-process: ius-sim and ius-control hold the arm in lockstep over 
           "[multiprocess]") {
   const HoldContactRun run = runProcesses(4.0, false);
   checkRun(run, 4.0);
-  CHECK(run.outcome.control.number("contact_force_n") < 0.3);
+  CHECK(run.contact_force_n < 0.3);
 }
 
 TEST_CASE("multi-process: hold, then contact on the dome for 10 simulated seconds",
           "[multiprocess]") {
   const HoldContactRun run = runProcesses(10.0, true);
   checkRun(run, 10.0);
-  CHECK(run.outcome.control.number("contact_force_n") > 0.3);
+  CHECK(run.contact_force_n > 0.3);
 }

@@ -103,22 +103,35 @@ canopen::StartupStatus CanRobotIo::startup() {
   }
   if (ft_own_bus_) ft_->processInputs(now);
   if (!all_ready) return canopen::StartupStatus::kInProgress;
-  // NMT operational: from now on the cycle runs; read()/sendTorque() bring the drives to
-  // Operation Enabled through the CiA 402 state machine.
-  if (!enabled_goal_) {
-    for (auto& m : masters_) m.master->setGoal(canopen::DriveGoal::kOperationEnabled);
-    enabled_goal_ = true;
-  }
+  // NMT operational: from now on the cycle runs. The drives stay disabled until the operator's
+  // reset calls enableTorque().
   return canopen::StartupStatus::kReady;
+}
+
+void CanRobotIo::enableTorque() noexcept {
+  torque_off_ = false;
+  for (auto& m : masters_) {
+    m.master->requestFaultReset(-1);  // a drive in Fault needs the reset edge first
+    m.master->setGoal(canopen::DriveGoal::kOperationEnabled);
+  }
+}
+
+void CanRobotIo::tareFt() noexcept {
+  if (ft_) ft_->tare();
 }
 
 bool CanRobotIo::ftValid() const noexcept {
   return ft_ && ft_->reading().valid && !ft_->reading().stale && !ft_->reading().saturated;
 }
 
+bool CanRobotIo::ftSaturated() const noexcept {
+  return ft_ && ft_->reading().valid && !ft_->reading().stale && ft_->reading().saturated;
+}
+
 bool CanRobotIo::read(ipc::RobotStateSample& state) noexcept {
   const std::int64_t now = clock_->nowNs();
   bool ok = true;
+  bool enabled = true;
   std::int64_t oldest = now;
   std::int64_t newest = 0;
   for (auto& m : masters_) {
@@ -131,21 +144,18 @@ bool CanRobotIo::read(ipc::RobotStateSample& state) noexcept {
       state.tau_measured[j] = f.torque_nm;
       oldest = std::min(oldest, f.stamp_ns);
       newest = std::max(newest, f.stamp_ns);
-      ok = ok && f.state == canopen::DriveState::kOperationEnabled && !m.master->heartbeatLost(d);
+      // Reporting: feedback received and the node alive, whatever its CiA 402 state.
+      ok = ok && f.stamp_ns > 0 && !m.master->heartbeatLost(d);
+      enabled = enabled && f.state == canopen::DriveState::kOperationEnabled;
     }
   }
+  drives_enabled_ = enabled && !masters_.empty();
   joints_stamp_s_ = static_cast<double>(oldest) * 1e-9;
   joints_newest_stamp_s_ = static_cast<double>(newest) * 1e-9;
   if (ft_) {
     if (ft_own_bus_) ft_->processInputs(now);
     ft_->updateStale(now);
     const ft::FtReading& r = ft_->reading();
-    // The first sample after start-up (arm at rest, out of contact) is the tare: it removes the
-    // sensor offset and the tool's gravity at that posture.
-    if (!tared_ && r.valid && !r.stale) {
-      ft_->tare();
-      tared_ = true;
-    }
     for (int k = 0; k < 6; ++k) state.wrench[k] = ft_->reading().wrench[k];
     ft_stamp_s_ = static_cast<double>(r.stamp_ns) * 1e-9;
   }

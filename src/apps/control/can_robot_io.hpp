@@ -2,9 +2,12 @@
 // RobotIo over CAN: one CANopen master per board bus with drives, the ATI F/T driver on its bus,
 // all on one clock (the wall clock on hardware, the simulator's shared clock in simulation).
 // Start-up (not RT): the bus schedule is checked first (refused above 70% with the figures),
-// then every master is brought up (NMT, SDO PDO mapping) and the drives to Operation Enabled.
+// then every master is brought up (NMT, SDO PDO mapping) to NMT operational. The drives stay
+// disabled (brakes on) until enableTorque(): a started controller never moves the arm by itself.
 // Cycle (RT): read() drains the buses (TPDOs -> joint q/qdot/tau in SI units, the F/T reply),
 // sendTorque() queues the CST torques and sends the RPDOs, the SYNCs and the F/T request.
+// The F/T sensor is tared only on tareFt(), never on its own (the caller knows when the probe
+// is out of contact; this layer does not).
 #include <array>
 #include <atomic>
 #include <cstdint>
@@ -44,13 +47,18 @@ class CanRobotIo final : public RobotIo {
   void sendTorque(const std::array<double, 7>& tau) noexcept override;
   // Torque off: the drives leave Operation Enabled (after a category-1 stop's braking phase).
   void disableTorque() noexcept override { torque_off_ = true; }
+  void enableTorque() noexcept override;
+  bool drivesEnabled() const noexcept override { return drives_enabled_; }
+  void tareFt() noexcept override;
 
   // Times (s, on the I/O clock) the joints / the F/T were last received.
   double nowS() const noexcept override { return static_cast<double>(clock_->nowNs()) * 1e-9; }
   double jointsStampS() const noexcept override { return joints_stamp_s_; }
   double jointsNewestStampS() const noexcept override { return joints_newest_stamp_s_; }
   double ftStampS() const noexcept override { return ft_stamp_s_; }
+  bool ftExpected() const noexcept override { return ft_ != nullptr; }
   bool ftValid() const noexcept override;
+  bool ftSaturated() const noexcept override;
   std::uint64_t masterEvents() const { return events_.load(std::memory_order_relaxed); }
   const canopen::MasterEventInfo& lastEvent() const { return last_event_; }
   const canopen::BusSchedule& schedule() const { return schedule_; }
@@ -78,9 +86,8 @@ class CanRobotIo final : public RobotIo {
   std::unique_ptr<can::FaultInjectingPort> ft_faults_;
   std::unique_ptr<ft::AtiNetFtCanDriver> ft_;
   bool ft_own_bus_ = false;
-  bool enabled_goal_ = false;
-  bool tared_ = false;
-  bool torque_off_ = false;
+  bool torque_off_ = true;  // until enableTorque()
+  bool drives_enabled_ = false;
   double joints_stamp_s_ = 0.0;
   double joints_newest_stamp_s_ = 0.0;
   double ft_stamp_s_ = 0.0;

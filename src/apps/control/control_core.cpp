@@ -1,14 +1,16 @@
 #include "apps/control/control_core.hpp"
 
-#include "apps/control/control_loop.hpp"
-
+#include <algorithm>
 #include <cmath>
 
+#include "apps/control/control_loop.hpp"
 #include "control/model/model_builder.hpp"
 
 namespace ius::apps {
 
+using runtime::CommandResult;
 using runtime::CommandType;
+using runtime::Refusal;
 
 CoreInput coreInputFromIo(const RobotIo& io, const ipc::RobotStateSample& state, bool joints_ok,
                           std::int64_t cycle) noexcept {
@@ -17,12 +19,45 @@ CoreInput coreInputFromIo(const RobotIo& io, const ipc::RobotStateSample& state,
   in.time_s = io.nowS();
   in.state = &state;
   in.joints_ok = joints_ok;
+  in.drives_enabled = io.drivesEnabled();
+  in.ft_expected = io.ftExpected();
   in.ft_valid = io.ftValid();
+  in.ft_saturated = io.ftSaturated();
   in.joints_stamp_s = io.jointsStampS();
   in.joints_newest_stamp_s = io.jointsNewestStampS();
   in.ft_stamp_s = io.ftStampS();
   return in;
 }
+
+const char* toString(TareState state) noexcept {
+  switch (state) {
+    case TareState::kNone: return "none";
+    case TareState::kProvisional: return "provisional";
+    case TareState::kVerified: return "verified";
+  }
+  return "unknown";
+}
+
+namespace {
+
+bool isSurfaceMode(CommandType mode) {
+  return mode == CommandType::kApproach || mode == CommandType::kContact ||
+         mode == CommandType::kRaster;
+}
+
+CommandResult resultFor(const runtime::Command& command, Refusal refusal = Refusal::kNone,
+                        int index = -1, double value = 0.0, double limit = 0.0) {
+  CommandResult r;
+  r.sequence = command.sequence;
+  r.type = command.type;
+  r.refusal = refusal;
+  r.index = index;
+  r.value = value;
+  r.limit = limit;
+  return r;
+}
+
+}  // namespace
 
 ControlCore::ControlCore(const board::Board& board, surface::SurfaceSlot* slot)
     : robot_(model::buildModel(board)),
@@ -30,11 +65,16 @@ ControlCore::ControlCore(const board::Board& board, surface::SurfaceSlot* slot)
       safety_model_(safety::makeSafetyModel(board, robot_)),
       setpoints_(controller::setpointLimitsFromBoard(board)),
       slot_(slot),
-      tool_gravity_(ft::ToolGravity(board)) {
+      tool_gravity_(ft::ToolGravity(board)),
+      joint_limits_(board.limits.joints),
+      probe_speed_max_(board.limits.probe_speed_max_m_s),
+      orientation_max_(board.limits.orientation_max_rad) {
   controller::initControllerData(controller_model_, controller_data_);
   safety::initSafetyData(safety_model_, safety_data_);
   ft_frame_ = model::frameIndex(robot_, "ft_sensor");
+  tcp_frame_ = model::frameIndex(robot_, "probe_tcp");
   if (ft_frame_ < 0) throw std::runtime_error("ius-control: the model has no ft_sensor frame");
+  if (tcp_frame_ < 0) throw std::runtime_error("ius-control: the model has no probe_tcp frame");
   for (int i = 0; i < 7; ++i) joint_target_[i] = board.gains.nullspace.posture[i];
 }
 
@@ -50,104 +90,264 @@ bool ControlCore::startSurfaceMode() noexcept {
   return true;
 }
 
-bool ControlCore::apply(const runtime::Command& command) noexcept {
-  bool ok = true;
-  switch (command.type) {
-    case CommandType::kHold:
-    case CommandType::kStop:  // a held stop: joint impedance at the current q
-      hold_pending_ = true;
-      mode_ = CommandType::kHold;
-      break;
-    case CommandType::kGravity:
-      mode_ = CommandType::kGravity;
-      break;
-    case CommandType::kMoveJoints:
-      if (!have_q_) {
-        ok = false;
-        break;
-      }
-      move_start_ = q_;
-      for (int i = 0; i < 7; ++i) joint_target_[i] = command.joints_rad[i];
-      move_duration_s_ = std::max(command.duration_s, 1e-3);
-      move_elapsed_s_ = 0.0;
-      mode_ = CommandType::kMoveJoints;
-      break;
-    case CommandType::kApproach:
-    case CommandType::kContact:
-    case CommandType::kRaster: {
-      // Continue from the current setpoint if already on the surface, else from the probe.
-      const bool on_surface = mode_ == CommandType::kApproach || mode_ == CommandType::kContact ||
-                              mode_ == CommandType::kRaster;
-      if (!on_surface && !startSurfaceMode()) {
-        ok = false;
-        break;
-      }
-      controller::PushResult r = controller::PushResult::kOk;
-      if (command.type == CommandType::kApproach) {
-        r = setpoints_.pushApproach(controller::Vector2(command.s1_m, command.s2_m),
-                                    command.height_m);
-      } else if (command.type == CommandType::kContact) {
-        r = setpoints_.pushDepth(command.distance_m);
-      } else {
-        const runtime::RasterPattern& p = command.raster;
-        controller::RasterSpec spec;
-        spec.start = controller::Vector2(p.s1_start_m, p.s2_start_m);
-        spec.line_length_m = p.length_m;
-        spec.line_spacing_m = p.spacing_m;
-        spec.line_count = p.spacing_m > 0.0
-                              ? static_cast<int>(std::floor(p.width_m / p.spacing_m + 1e-9)) + 1
-                              : 1;
-        spec.speed_m_s = p.speed_m_s;
-        r = setpoints_.pushRaster(spec);
-      }
-      ok = r == controller::PushResult::kOk;
-      if (ok) mode_ = command.type;
-      break;
+CommandResult ControlCore::checkMotionAllowed(const runtime::Command& command) const noexcept {
+  if (restarted_ && !reset_pending_) return resultFor(command, Refusal::kRestarted);
+  if (safety_data_.state != safety::SafetyState::kNormal) {
+    return resultFor(command, Refusal::kSafetyLatched, -1,
+                     static_cast<double>(safety_data_.state));
+  }
+  if (!have_q_ || !joints_ok_) return resultFor(command, Refusal::kNoFeedback);
+  if (reset_pending_ || !drives_enabled_) return resultFor(command, Refusal::kDrivesDisabled);
+  return resultFor(command);
+}
+
+CommandResult ControlCore::checkSurfaceCommand(const runtime::Command& command) const noexcept {
+  if (surface_ == nullptr) return resultFor(command, Refusal::kNoMesh);
+  if (!point_.valid) return resultFor(command, Refusal::kNotOnSurface);
+  if (tare_ != TareState::kVerified) return resultFor(command, Refusal::kNotTared);
+  if (command.type == CommandType::kRaster && mode_ != CommandType::kContact &&
+      mode_ != CommandType::kRaster) {
+    return resultFor(command, Refusal::kNotInContactMode);
+  }
+  // The orientation watch runs in every surface mode: a start it would trip at once is refused.
+  const Eigen::Vector3d probe_axis = controller_data_.tcp_pose.rotation.col(2);
+  const double deviation = std::acos(std::clamp(-probe_axis.dot(point_.normal), -1.0, 1.0));
+  if (deviation > orientation_max_) {
+    return resultFor(command, Refusal::kOrientation, -1, deviation, orientation_max_);
+  }
+  return resultFor(command);
+}
+
+CommandResult ControlCore::checkMove(const runtime::Command& command) noexcept {
+  // The move is a smoothstep q(u) = q0 + (3u^2 - 2u^3) dq over T: its peak joint velocity is
+  // 1.5 |dq| / T (at u = 1/2) and its peak acceleration 6 |dq| / T^2 (at the ends). The
+  // acceleration is held to the braking deceleration the joint-position watch assumes.
+  const double duration = command.duration_s;
+  model::JointVector delta;
+  for (int i = 0; i < 7; ++i) {
+    const double target = command.joints_rad[i];
+    if (!(target >= joint_limits_.position_min(i) && target <= joint_limits_.position_max(i))) {
+      const double limit =
+          target < joint_limits_.position_min(i) ? joint_limits_.position_min(i)
+                                                 : joint_limits_.position_max(i);
+      return resultFor(command, Refusal::kJointPosition, i, target, limit);
     }
+    delta[i] = target - q_[i];
+  }
+  if (!(duration > 0.0) || !std::isfinite(duration)) {
+    return resultFor(command, Refusal::kJointVelocity, 0, INFINITY, joint_limits_.velocity_max(0));
+  }
+  for (int i = 0; i < 7; ++i) {
+    const double velocity = 1.5 * std::abs(delta[i]) / duration;
+    const double velocity_limit = kMovePlanningMargin * joint_limits_.velocity_max(i);
+    if (!(velocity <= velocity_limit)) {
+      return resultFor(command, Refusal::kJointVelocity, i, velocity, velocity_limit);
+    }
+    const double acceleration = 6.0 * std::abs(delta[i]) / (duration * duration);
+    const double acceleration_limit = kMovePlanningMargin * joint_limits_.braking_decel(i);
+    if (!(acceleration <= acceleration_limit)) {
+      return resultFor(command, Refusal::kJointAcceleration, i, acceleration, acceleration_limit);
+    }
+  }
+  // The probe's speed along the path, sampled (the safety monitor's probe-speed watch).
+  constexpr int kSamples = 16;
+  double peak = 0.0;
+  for (int k = 1; k < kSamples; ++k) {
+    const double u = static_cast<double>(k) / kSamples;
+    const model::JointVector q = q_ + (u * u * (3.0 - 2.0 * u)) * delta;
+    const model::JointVector qdot = (6.0 * u * (1.0 - u) / duration) * delta;
+    model::forwardKinematics(robot_, move_check_, q);
+    model::frameJacobian(robot_, move_check_, tcp_frame_, move_jacobian_);
+    peak = std::max(peak, (move_jacobian_.topRows<3>() * qdot).norm());
+  }
+  const double speed_limit = kMovePlanningMargin * probe_speed_max_;
+  if (!(peak <= speed_limit)) return resultFor(command, Refusal::kProbeSpeed, -1, peak, speed_limit);
+  return resultFor(command);
+}
+
+ApplyOutcome ControlCore::applySurface(const runtime::Command& command) noexcept {
+  ApplyOutcome outcome;
+  outcome.result = checkSurfaceCommand(command);
+  if (outcome.result.refusal != Refusal::kNone) return outcome;
+  // Continue from the current setpoint if already on the surface, else from the probe.
+  if (!isSurfaceMode(mode_) && !startSurfaceMode()) {
+    outcome.result = resultFor(command, Refusal::kNotOnSurface);
+    return outcome;
+  }
+  controller::PushResult r = controller::PushResult::kOk;
+  if (command.type == CommandType::kApproach) {
+    r = setpoints_.pushApproach(controller::Vector2(command.s1_m, command.s2_m), command.height_m);
+  } else if (command.type == CommandType::kContact) {
+    r = setpoints_.pushDepth(command.distance_m);
+  } else {
+    const runtime::RasterPattern& p = command.raster;
+    controller::RasterSpec spec;
+    spec.start = controller::Vector2(p.s1_start_m, p.s2_start_m);
+    spec.line_length_m = p.length_m;
+    spec.line_spacing_m = p.spacing_m;
+    spec.line_count =
+        p.spacing_m > 0.0 ? static_cast<int>(std::floor(p.width_m / p.spacing_m + 1e-9)) + 1 : 1;
+    spec.speed_m_s = p.speed_m_s;
+    r = setpoints_.pushRaster(spec);
+  }
+  if (r != controller::PushResult::kOk) {
+    outcome.result = resultFor(command, Refusal::kSetpointRejected, -1, static_cast<double>(r));
+    return outcome;
+  }
+  mode_ = command.type;
+  return outcome;
+}
+
+ApplyOutcome ControlCore::startReset(const runtime::Command& command) noexcept {
+  ApplyOutcome outcome;
+  if (!have_q_ || !joints_ok_) {
+    outcome.result = resultFor(command, Refusal::kNoFeedback);
+    return outcome;
+  }
+  if (reset_pending_) {  // one reset at a time: the earlier one answers first
+    outcome.result = resultFor(command, Refusal::kDrivesDisabled);
+    return outcome;
+  }
+  safety::safetyReset(safety_data_, cycle_);
+  stop_requested_ = false;
+  reset_pending_ = true;
+  enable_requested_ = false;
+  reset_result_ = resultFor(command);
+  reset_deadline_s_ = time_s_ + kResetTimeout;
+  hold_pending_ = true;  // hold where the brakes hold it: nothing moves
+  mode_ = CommandType::kHold;
+  outcome.pending = true;
+  return outcome;
+}
+
+ApplyOutcome ControlCore::apply(const runtime::Command& command) noexcept {
+  ApplyOutcome outcome;
+  outcome.result = resultFor(command);
+  switch (command.type) {
+    case CommandType::kStop:
+      requestStop();
+      break;
     case CommandType::kReset:
-      safety::safetyReset(safety_data_, cycle_);
-      hold_pending_ = true;
-      mode_ = CommandType::kHold;
+      outcome = startReset(command);
       break;
     case CommandType::kStatus:
       break;
+    case CommandType::kHold:
+    case CommandType::kGravity:
+    case CommandType::kMoveJoints:
+    case CommandType::kApproach:
+    case CommandType::kContact:
+    case CommandType::kRaster:
+      outcome.result = checkMotionAllowed(command);
+      if (outcome.result.refusal != Refusal::kNone) break;
+      if (command.type == CommandType::kHold) {
+        hold_pending_ = true;
+        mode_ = CommandType::kHold;
+      } else if (command.type == CommandType::kGravity) {
+        mode_ = CommandType::kGravity;
+      } else if (command.type == CommandType::kMoveJoints) {
+        outcome.result = checkMove(command);
+        if (outcome.result.refusal != Refusal::kNone) break;
+        move_start_ = q_;
+        for (int i = 0; i < 7; ++i) joint_target_[i] = command.joints_rad[i];
+        move_duration_s_ = command.duration_s;
+        move_elapsed_s_ = 0.0;
+        mode_ = CommandType::kMoveJoints;
+      } else {
+        outcome = applySurface(command);
+      }
+      break;
   }
-  if (!ok) ++rejected_;
-  return ok;
+  if (!outcome.pending && outcome.result.refusal != Refusal::kNone) ++rejected_;
+  return outcome;
+}
+
+bool ControlCore::takeDeferredResult(CommandResult& result) noexcept {
+  if (!deferred_ready_) return false;
+  result = deferred_;
+  deferred_ready_ = false;
+  return true;
+}
+
+void ControlCore::finishReset(const CoreInput& input, CoreOutput& output) noexcept {
+  if (!reset_pending_) return;
+  if (!enable_requested_) {
+    output.request_enable = true;
+    enable_requested_ = true;
+    return;
+  }
+  if (input.drives_enabled && input.joints_ok) {
+    reset_pending_ = false;
+    restarted_ = false;
+    deferred_ = reset_result_;
+    deferred_ready_ = true;
+    return;
+  }
+  if (input.time_s > reset_deadline_s_) {
+    reset_pending_ = false;
+    deferred_ = reset_result_;
+    deferred_.refusal = Refusal::kResetRefused;
+    deferred_ready_ = true;
+    ++rejected_;
+  }
+}
+
+void ControlCore::updateTare(const CoreInput& input, CoreOutput& output) noexcept {
+  if (!input.ft_valid || tare_ == TareState::kVerified) return;
+  const bool at_rest = qdot_.cwiseAbs().maxCoeff() < kTareRestSpeed;
+  const bool clear = point_.valid && point_.signed_distance > kTareClearance;
+  // Verified: a surface model shows the probe clear of the tissue, at rest, not pressed by any
+  // surface command. Provisional: the reset's moment, so forces are watched relative to it.
+  const bool verified = clear && at_rest && !isSurfaceMode(mode_);
+  const bool provisional = tare_ == TareState::kNone && reset_pending_;
+  if (!verified && !provisional) return;
+  output.request_tare = true;
+  tool_gravity_.reset();  // the weight's reference is the tare's posture
+  tare_ = verified ? TareState::kVerified : TareState::kProvisional;
 }
 
 void ControlCore::step(const CoreInput& input, CoreOutput& output) noexcept {
+  output = CoreOutput{};
   cycle_ = input.cycle;
+  time_s_ = input.time_s;
+  joints_ok_ = input.joints_ok;
+  drives_enabled_ = input.drives_enabled;
   const ipc::RobotStateSample& s = *input.state;
-  model::JointVector qdot;
   for (int i = 0; i < 7; ++i) {
     q_[i] = s.q[i];
-    qdot[i] = s.qdot[i];
+    qdot_[i] = s.qdot[i];
   }
-  // Before the first complete feedback with every drive enabled there is nothing to control or
-  // monitor (the drives apply no torque yet): the monitor starts with the robot.
-  if (!have_q_ && !input.joints_ok) {
-    output = CoreOutput{};
-    return;
-  }
+  // Before the first complete feedback there is nothing to control or monitor.
+  if (!have_q_ && !input.joints_ok) return;
   have_q_ = true;
   if (hold_pending_ && input.joints_ok) {
     joint_target_ = q_;
     hold_pending_ = false;
   }
   if (slot_ != nullptr) surface_ = slot_->acquire();
+  if (surface_ != mesh_seen_) {  // a new surface model reached the RT loop: its age starts
+    mesh_seen_ = surface_;
+    mesh_stamp_s_ = input.time_s;
+  }
 
   controller::updateKinematics(controller_model_, controller_data_, q_);
   point_.valid = false;
   if (surface_ != nullptr) {
     surface::closestPoint(*surface_, scratch_, controller_data_.tcp_pose.translation, point_);
   }
+  finishReset(input, output);
+  updateTare(input, output);
+
+  // Restarted (or a refused reset): the drives stay disabled, the brakes hold the arm.
+  if (restarted_ && !reset_pending_) {
+    output.normal_force_n = 0.0;
+    return;
+  }
 
   controller::ControllerInput in;
   in.q = q_;
-  in.qdot = qdot;
-  const bool surface_mode = mode_ == CommandType::kApproach || mode_ == CommandType::kContact ||
-                            mode_ == CommandType::kRaster;
+  in.qdot = qdot_;
+  const bool surface_mode = isSurfaceMode(mode_);
   if (surface_mode) {
     controller::Setpoint setpoint;
     setpoints_.step(controller_model_.period_s, setpoint);
@@ -156,7 +356,7 @@ void ControlCore::step(const CoreInput& input, CoreOutput& output) noexcept {
     in.surface.position = setpoint.position.head<3>();
     in.surface.velocity = setpoint.velocity.head<3>();
     in.surface.psi = setpoint.position[3];
-  } else if (mode_ == CommandType::kGravity || !have_q_) {
+  } else if (mode_ == CommandType::kGravity) {
     in.mode = controller::ControlMode::kGravityCompensation;
   } else {
     in.mode = controller::ControlMode::kJointImpedance;
@@ -174,30 +374,41 @@ void ControlCore::step(const CoreInput& input, CoreOutput& output) noexcept {
   controller::ControllerOutput out;
   controller::controllerStep(controller_model_, controller_data_, in, out);
 
-  // The F/T force into the base frame with the measured kinematics. The I/O tared the sensor on
-  // its first valid sample; the probe's weight change since then (it tilts) is removed here.
+  // The F/T force into the base frame with the measured kinematics. The I/O tared the sensor
+  // (provisionally at reset, verified out of contact); the probe's weight change since then
+  // (it tilts) is removed here.
   const model::Transform sensor = model::framePose(robot_, controller_data_.robot, ft_frame_);
   ft::Wrench reading;
   for (int k = 0; k < 6; ++k) reading[k] = s.wrench[k];
+  const bool tared_reading = tare_ != TareState::kNone && !output.request_tare;
   const ft::Wrench contact =
-      input.ft_valid ? tool_gravity_.apply(reading, sensor.rotation) : reading;
+      input.ft_valid && tared_reading ? tool_gravity_.apply(reading, sensor.rotation) : reading;
   safety::SafetyInput si;
   si.cycle = input.cycle;
   si.time_s = input.time_s;
   si.q = q_;
-  si.qdot = qdot;
+  si.qdot = qdot_;
   si.tau_command = out.tau;
-  si.ft_valid = input.ft_valid;
+  si.ft_expected = input.ft_expected;
+  // An untared reading carries the sensor's bias and the tool's weight: not a contact force.
+  si.ft_valid = input.ft_valid && tared_reading;
+  si.ft_saturated = input.ft_saturated;
   si.force = sensor.rotation * contact.head<3>();
   si.surface_point = surface_ != nullptr ? &point_ : nullptr;
   si.surface_mode = surface_mode;
-  si.stamps = {input.joints_stamp_s, input.ft_stamp_s, input.time_s, input.time_s,
+  si.stamps = {input.joints_stamp_s, input.ft_stamp_s, mesh_stamp_s_, input.command_stamp_s,
                input.joints_newest_stamp_s};
   si.overrun = input.overrun;
+  si.operator_stop = stop_requested_;
   si.kinematics = &controller_data_.robot;  // this cycle's, for q_
   safety::SafetyOutput so;
   safety::safetyStep(safety_model_, safety_data_, si, so);
+  stop_requested_ = false;  // latched by the monitor now
   controller::noteAppliedTorque(controller_data_, so.tau);
+  if (so.state != safety::SafetyState::kNormal && reset_pending_ && !input.drives_enabled) {
+    // A watch tripped while the drives were coming up: the reset fails, torque stays off.
+    reset_deadline_s_ = -1.0;
+  }
 
   for (int i = 0; i < 7; ++i) output.tau[i] = so.tau[i];
   output.torque_enabled = so.torque_enabled;

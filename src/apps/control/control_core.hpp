@@ -3,6 +3,21 @@
 // commands -> setpoints and mode; surface query on the current mesh (SurfaceSlot); the impedance
 // controller; the safety monitor on the base-frame contact force; the torque to send.
 // Statically allocated after construction; step() and apply() never allocate, lock or throw.
+//
+// Operator contract (docs/safety-concept.md):
+//   - The core starts `restarted`: torque off (drives disabled, brakes on) and every motion
+//     refused until `reset`. A restart never moves the arm by itself.
+//   - `reset` clears a latched stop and re-enables the drives through CiA 402 (the I/O's
+//     enable: fault reset, switch on, enable operation). Its result is known only when the drives
+//     report Operation Enabled (ok) or the reset timeout passes (refused, torque stays off):
+//     apply() returns pending and the result comes out of takeDeferredResult().
+//   - `stop` (requestStop(), also on SIGTERM/SIGINT) is the safety monitor's category-1 stop:
+//     damped to rest, then torque off, latched until `reset`.
+//   - Every other command is checked against its preconditions (state, drives, mesh, tare,
+//     orientation, joint limits of the whole move) and refused with the reason, or applied.
+//   - The F/T sensor is tared only with the probe verifiably out of contact (a surface model says
+//     it is at least kTareClearance away, the arm at rest). Until then a provisional tare taken
+//     at reset keeps force monitoring relative to that moment, and surface commands are refused.
 #include <array>
 #include <cstdint>
 
@@ -11,6 +26,7 @@
 #include "control/controller/setpoint_generator.hpp"
 #include "control/model/model.hpp"
 #include "control/runtime/command.hpp"
+#include "control/runtime/command_result.hpp"
 #include "control/safety/safety_monitor.hpp"
 #include "control/surface/closest_point.hpp"
 #include "control/surface/surface_slot.hpp"
@@ -22,42 +38,71 @@ namespace ius::apps {
 struct CoreInput {
   std::int64_t cycle = 0;
   double time_s = 0.0;
-  const ipc::RobotStateSample* state = nullptr;  // q, qdot, wrench (F/T sensor frame, tared)
-  bool joints_ok = false;                        // every drive enabled and reporting
-  bool ft_valid = false;
-  double joints_stamp_s = 0.0;         // receive times on the same clock as time_s (oldest joint)
+  const ipc::RobotStateSample* state = nullptr;  // q, qdot, wrench (F/T sensor frame)
+  bool joints_ok = false;       // every drive reporting (fresh feedback, heartbeat alive)
+  bool drives_enabled = false;  // every drive in Operation Enabled (CiA 402)
+  bool ft_expected = false;     // the board has an F/T sensor
+  bool ft_valid = false;        // its reading is fresh and within range
+  bool ft_saturated = false;    // its reading is at the sensor's range
+  double joints_stamp_s = 0.0;  // receive times on the same clock as time_s (oldest joint)
   double joints_newest_stamp_s = 0.0;  // the newest joint's
   double ft_stamp_s = 0.0;
-  bool overrun = false;  // the previous cycle missed its budget
+  double command_stamp_s = 0.0;  // the supervising client's last sign of life (command, status)
+  bool overrun = false;          // the previous cycle missed its budget
 };
 
 class RobotIo;
 
 // The cycle's input from what `io` just read into `state` (read() returned joints_ok): times
-// and stamps on the I/O's clock. The caller sets `overrun`. RT-safe.
+// and stamps on the I/O's clock. The caller sets `overrun` and `command_stamp_s`. RT-safe.
 CoreInput coreInputFromIo(const RobotIo& io, const ipc::RobotStateSample& state, bool joints_ok,
                           std::int64_t cycle) noexcept;
 
 struct CoreOutput {
   std::array<double, 7> tau{};
-  bool torque_enabled = true;
+  bool torque_enabled = false;
+  bool request_enable = false;  // the I/O must bring the drives to Operation Enabled
+  bool request_tare = false;    // the I/O must tare the F/T sensor on this reading
   safety::SafetyState safety = safety::SafetyState::kNormal;
   double normal_force_n = 0.0;
   bool in_contact = false;
 };
 
+// What apply() did: applied or refused now (result), or the result comes later (pending).
+struct ApplyOutcome {
+  bool pending = false;
+  runtime::CommandResult result;
+};
+
+enum class TareState : std::uint8_t { kNone, kProvisional, kVerified };
+const char* toString(TareState state) noexcept;
+
 class ControlCore {
  public:
+  // Probe-to-surface distance above which the probe counts as verifiably out of contact.
+  static constexpr double kTareClearance = 0.003;  // m: perceived meshes are good to ~1 mm
+  // Joint speed below which the arm counts as at rest for a tare.
+  static constexpr double kTareRestSpeed = 0.01;  // rad/s
+  // A move_joints is planned to at most this share of the watches' limits (tracking margin).
+  static constexpr double kMovePlanningMargin = 0.8;
+  static constexpr double kResetTimeout = 0.5;  // s for the drives to report Operation Enabled
+
   // Throws the model / controller / safety config errors naming the field. Not RT.
   ControlCore(const board::Board& board, surface::SurfaceSlot* slot);
 
-  // RT. A command from the operator ring. Returns false when it cannot apply now (e.g. a
-  // surface command without a mesh); the mode is then unchanged.
-  bool apply(const runtime::Command& command) noexcept;
+  // RT. A command from the operator ring (stop included, though it has its own path).
+  ApplyOutcome apply(const runtime::Command& command) noexcept;
+  // RT. The operator's stop (the stop channel, a signal): latched at the next step().
+  void requestStop() noexcept { stop_requested_ = true; }
   // RT. One cycle.
   void step(const CoreInput& input, CoreOutput& output) noexcept;
+  // RT. The result of a pending command, once known (true once per result).
+  bool takeDeferredResult(runtime::CommandResult& result) noexcept;
 
   runtime::CommandType mode() const { return mode_; }
+  bool restarted() const { return restarted_; }
+  bool resetPending() const { return reset_pending_; }
+  TareState tare() const { return tare_; }
   const safety::SafetyData& safetyData() const { return safety_data_; }
   const controller::ControllerData& controllerData() const { return controller_data_; }
   // Joint-space hold target (hold / move_joints).
@@ -66,6 +111,13 @@ class ControlCore {
 
  private:
   bool startSurfaceMode() noexcept;  // resets the setpoints to the probe's own rho
+  runtime::CommandResult checkMotionAllowed(const runtime::Command& command) const noexcept;
+  runtime::CommandResult checkSurfaceCommand(const runtime::Command& command) const noexcept;
+  runtime::CommandResult checkMove(const runtime::Command& command) noexcept;
+  ApplyOutcome applySurface(const runtime::Command& command) noexcept;
+  ApplyOutcome startReset(const runtime::Command& command) noexcept;
+  void finishReset(const CoreInput& input, CoreOutput& output) noexcept;
+  void updateTare(const CoreInput& input, CoreOutput& output) noexcept;
 
   model::Model robot_;
   controller::ControllerModel controller_model_;
@@ -78,11 +130,33 @@ class ControlCore {
   surface::QueryScratch scratch_;
   surface::SurfacePoint point_;
   model::FrameIndex ft_frame_ = -1;
+  model::FrameIndex tcp_frame_ = -1;
   ft::ToolGravityCompensation tool_gravity_;
+  board::JointLimits joint_limits_;
+  double probe_speed_max_ = 0.0;
+  double orientation_max_ = 0.0;
+  model::Data move_check_;  // scratch for checking a move's probe speed
+  model::Jacobian move_jacobian_ = model::Jacobian::Zero();
+
   runtime::CommandType mode_ = runtime::CommandType::kHold;
+  bool restarted_ = true;
+  bool stop_requested_ = false;
+  bool reset_pending_ = false;
+  bool enable_requested_ = false;  // this reset's enable went to the I/O
+  runtime::CommandResult reset_result_;
+  double reset_deadline_s_ = 0.0;
+  bool deferred_ready_ = false;
+  runtime::CommandResult deferred_;
+  TareState tare_ = TareState::kNone;
+  bool drives_enabled_ = false;
+  bool joints_ok_ = false;
+  double time_s_ = 0.0;
+  const surface::SurfaceModel* mesh_seen_ = nullptr;
+  double mesh_stamp_s_ = 0.0;  // when the current surface model reached the RT loop
   bool have_q_ = false;
   bool hold_pending_ = true;  // capture the hold target at the next measured q
   model::JointVector q_ = model::JointVector::Zero();
+  model::JointVector qdot_ = model::JointVector::Zero();
   model::JointVector joint_target_ = model::JointVector::Zero();
   model::JointVector move_start_ = model::JointVector::Zero();
   double move_duration_s_ = 0.0;

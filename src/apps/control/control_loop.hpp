@@ -1,23 +1,23 @@
 #pragma once
-// The RT cycle of ius-control: wake on the trigger, take operator commands, read the robot,
-// run the controller, send the torques, publish the state, log, record latency.
+// The RT cycle of ius-control: wake on the trigger, take the operator's stop (its own channel,
+// first) and commands, read the robot, run the control core, send the torques, answer each
+// command with what was applied, publish the state, log, record latency.
 //
-// WIRING POINTS (marked "WIRING:" in control_loop.cpp) for the parts other engineers own:
-//   - RobotIo: the CANopen master (drives, CST torque) and the F/T driver; until it is attached
-//     the loop runs with no I/O (state = the board's posture, torque 0) so the runtime itself
-//     (scheduling, statistics, commands, shm, logger) can run and be measured;
-//   - the controller step (controller::controllerStep with the mode the commands select);
-//   - the surface slot the mesh ingest hands meshes to.
+// Without a RobotIo and a ControlCore the loop runs the runtime alone (state = the board's
+// posture, torque 0) so scheduling, statistics, commands, shm and the logger can be measured;
+// motion commands are then refused (nothing could apply them).
 #include <array>
 #include <atomic>
 #include <cstdint>
 
 #include "board/board.hpp"
 #include "control/runtime/command.hpp"
+#include "control/runtime/command_result.hpp"
 #include "control/runtime/cycle_statistics.hpp"
 #include "control/runtime/cycle_trigger.hpp"
 #include "control/runtime/ring_logger.hpp"
 #include "control/runtime/spsc_ring.hpp"
+#include "control/runtime/stop_channel.hpp"
 #include "ipc/robot_state_channel.hpp"
 
 namespace ius::apps {
@@ -36,9 +36,18 @@ class RobotIo {
   virtual double jointsStampS() const noexcept { return 0.0; }  // the oldest joint's
   virtual double jointsNewestStampS() const noexcept { return jointsStampS(); }
   virtual double ftStampS() const noexcept { return 0.0; }
-  virtual bool ftValid() const noexcept { return false; }
-  // RT: torque off (the end of a category-1 stop, a category-0 stop).
+  virtual bool ftExpected() const noexcept { return false; }   // the board has an F/T sensor
+  virtual bool ftValid() const noexcept { return false; }      // fresh and within range
+  virtual bool ftSaturated() const noexcept { return false; }  // at the sensor's range
+  // RT: every drive reports Operation Enabled (CiA 402 statusword), as last read.
+  virtual bool drivesEnabled() const noexcept { return false; }
+  // RT: torque off (the end of a category-1 stop, a category-0 stop, a restarted controller).
   virtual void disableTorque() noexcept {}
+  // RT: bring every drive back to Operation Enabled (fault reset, shutdown, switch on, enable
+  // operation), after an operator reset. drivesEnabled() tells when it took.
+  virtual void enableTorque() noexcept {}
+  // RT: the current F/T reading becomes zero (the caller has verified the moment).
+  virtual void tareFt() noexcept {}
 };
 
 class ControlCore;
@@ -48,6 +57,11 @@ enum class LogKind : std::uint32_t { kCycle = 1, kCommand = 2 };
 
 struct ControlLoopStatus {  // written by the RT loop, read by the command server's "status"
   std::atomic<std::uint64_t> cycle{0};
+  std::atomic<bool> restarted{true};       // latched until the first successful reset
+  std::atomic<bool> drives_enabled{false};  // the drives' real CiA 402 state, as last read
+  std::atomic<bool> torque_on{false};       // the loop is commanding torque
+  std::atomic<std::uint32_t> tare{0};       // TareState
+  std::atomic<bool> trigger_lost{false};    // the cycle source stopped: the loop has ended
   std::atomic<std::uint32_t> mode{0};  // runtime::CommandType of the active command
   std::atomic<std::uint64_t> last_command{0};
   std::atomic<bool> in_contact{false};
@@ -56,21 +70,33 @@ struct ControlLoopStatus {  // written by the RT loop, read by the command serve
   std::atomic<double> normal_force_n{0.0};
 };
 
+// The operator's side of the loop: commands in, results out, the stop path, the supervising
+// client's sign of life (a counter bumped on every command or status line).
+struct OperatorLinks {
+  runtime::SpscRing<runtime::Command>* commands = nullptr;
+  runtime::SpscRing<runtime::CommandResult>* results = nullptr;  // nullptr: results dropped
+  runtime::StopChannel* stop = nullptr;
+  const std::atomic<std::uint64_t>* client_activity = nullptr;
+};
+
 class ControlLoop {
  public:
-  ControlLoop(const board::Board& board, runtime::CycleTrigger& trigger,
-              runtime::SpscRing<runtime::Command>& commands, runtime::CycleStatistics& stats,
-              runtime::RingLogger& logger, ipc::RobotStateWriter* state_writer, RobotIo* io,
-              ControlCore* core = nullptr);
+  ControlLoop(const board::Board& board, runtime::CycleTrigger& trigger, OperatorLinks links,
+              runtime::CycleStatistics& stats, runtime::RingLogger& logger,
+              ipc::RobotStateWriter* state_writer, RobotIo* io, ControlCore* core = nullptr);
   // RT thread body: runs until the trigger stops.
   void run() noexcept;
   const ControlLoopStatus& status() const { return status_; }
 
  private:
   void applyCommand(const runtime::Command& command) noexcept;
+  void sendResult(const runtime::CommandResult& result) noexcept;
 
   runtime::CycleTrigger& trigger_;
-  runtime::SpscRing<runtime::Command>& commands_;
+  OperatorLinks links_;
+  std::uint64_t stop_seen_ = 0;
+  std::uint64_t activity_seen_ = 0;
+  double command_stamp_s_ = 0.0;
   runtime::CycleStatistics& stats_;
   runtime::RingLogger& logger_;
   ipc::RobotStateWriter* state_writer_;

@@ -23,10 +23,13 @@
 #include "apps/control/mesh_ingest.hpp"
 #include "apps/control/shared_clock_trigger.hpp"
 #include "board/board.hpp"
+#include "common/command_line.hpp"
 #include "control/runtime/command_parser.hpp"
+#include "control/runtime/command_result.hpp"
 #include "control/runtime/command_server.hpp"
 #include "control/runtime/rt_check.hpp"
 #include "control/runtime/rt_thread.hpp"
+#include "control/runtime/stop_channel.hpp"
 #include "control/surface/board_build_params.hpp"
 #include "control/surface/surface_model.hpp"
 #include "control/surface/surface_slot.hpp"
@@ -34,9 +37,10 @@
 
 namespace {
 
-std::atomic<bool> g_stop{false};
-extern "C" void onSignal(int) {
-  g_stop.store(true);
+// SIGTERM / SIGINT: the main thread runs the category-1 stop, then ends the RT loop.
+std::atomic<int> g_signal{0};
+extern "C" void onSignal(int signal_number) {
+  g_signal.store(signal_number);
 }
 
 struct Options {
@@ -54,51 +58,27 @@ struct Options {
   std::string io;  // "can" or "none"; default: can with --sim-clock or on hardware
 };
 
-[[noreturn]] void usage(const char* program) {
-  std::fprintf(stderr,
-               "usage: %s [--board DIR] [--duration S] [--socket PATH] [--log PATH] "
-               "[--stats PATH] [--state-shm NAME] [--mesh-shm NAME] [--no-rt] "
-               "[--sim-clock NAME] [--bus-prefix P] [--io can|none] | --check-rt\n",
-               program);
-  std::exit(2);
-}
-
-Options parseOptions(int argc, char** argv) {
-  Options options;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    const auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage(argv[0]);
-      return argv[++i];
-    };
-    if (arg == "--board")
-      options.board = value();
-    else if (arg == "--check-rt")
-      options.check_rt = true;
-    else if (arg == "--no-rt")
-      options.rt = false;
-    else if (arg == "--duration")
-      options.duration_s = std::atof(value().c_str());
-    else if (arg == "--socket")
-      options.socket = value();
-    else if (arg == "--log")
-      options.log = value();
-    else if (arg == "--stats")
-      options.stats = value();
-    else if (arg == "--state-shm")
-      options.state_shm = value();
-    else if (arg == "--mesh-shm")
-      options.mesh_shm = value();
-    else if (arg == "--sim-clock")
-      options.sim_clock = value();
-    else if (arg == "--bus-prefix")
-      options.bus_prefix = value();
-    else if (arg == "--io")
-      options.io = value();
-    else
-      usage(argv[0]);
-  }
-  return options;
+std::optional<int> parseOptions(int argc, char** argv, Options& options) {
+  CLI::App app{"ius-control: the RT control process (operator commands on a Unix socket)",
+               "ius-control"};
+  app.add_option("--board", options.board, "board directory")->capture_default_str();
+  app.add_flag("--check-rt", options.check_rt, "report the RT set-up of this machine and exit");
+  app.add_option("--duration", options.duration_s, "run for S seconds (0: until a signal)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--socket", options.socket, "command socket path")->capture_default_str();
+  app.add_option("--log", options.log, "RT log file")->capture_default_str();
+  app.add_option("--stats", options.stats, "cycle statistics file")->capture_default_str();
+  app.add_option("--state-shm", options.state_shm, "robot-state channel (default /ius-<board>-state)");
+  app.add_option("--mesh-shm", options.mesh_shm, "mesh channel (default /ius-<board>-mesh)");
+  bool no_rt = false;
+  app.add_flag("--no-rt", no_rt, "an ordinary thread: no SCHED_FIFO, CPU pinning or mlockall");
+  app.add_option("--sim-clock", options.sim_clock, "lockstep on ius-sim's shared clock NAME");
+  app.add_option("--bus-prefix", options.bus_prefix, "virtual bus name prefix");
+  app.add_option("--io", options.io, "robot I/O (default: can with --sim-clock or on hardware)")
+      ->check(CLI::IsMember({"can", "none"}));
+  if (const auto exit_code = ius::cli::parse(app, argc, argv)) return exit_code;
+  options.rt = !no_rt;
+  return std::nullopt;
 }
 
 int checkRt(const ius::board::Board& board) {
@@ -108,9 +88,49 @@ int checkRt(const ius::board::Board& board) {
   return 0;  // a report, not a gate: development machines are not RT
 }
 
+std::string describeStatus(const ius::apps::ControlLoopStatus& s) {
+  using namespace ius;
+  const auto state = static_cast<safety::SafetyState>(s.safety_state.load());
+  return std::string("mode=") + runtime::toString(static_cast<runtime::CommandType>(s.mode.load())) +
+         " cycle=" + std::to_string(s.cycle.load()) +
+         " last_command=" + std::to_string(s.last_command.load()) +
+         " io=" + (s.io_attached.load() ? "attached" : "none") +
+         " state=" + (s.restarted.load() ? "restarted" : safety::toString(state)) +
+         " safety=" + safety::toString(state) +
+         " drives=" + (s.drives_enabled.load() ? "enabled" : "disabled") +
+         " torque=" + (s.torque_on.load() ? "on" : "off") +
+         " tare=" + apps::toString(static_cast<apps::TareState>(s.tare.load())) +
+         " force=" + std::to_string(s.normal_force_n.load());
+}
+
+struct ShutdownStop {
+  bool torque_off = false;
+  double wall_s = 0.0;
+};
+
+// Requests the operator stop and waits until the loop reports torque off (the monitor's
+// braking phase is stop1_duration_s of the loop's clock; allow for a slower simulated clock).
+ShutdownStop runCategory1Stop(ius::runtime::StopChannel& stop,
+                              const ius::apps::ControlLoopStatus& status, double stop1_duration_s) {
+  const std::int64_t start = ius::runtime::monotonicNowNs();
+  stop.request();
+  const double timeout_s = 10.0 * stop1_duration_s + 2.0;
+  ShutdownStop result;
+  while (true) {
+    result.wall_s = static_cast<double>(ius::runtime::monotonicNowNs() - start) * 1e-9;
+    if (!status.torque_on.load() || status.trigger_lost.load()) {
+      result.torque_off = !status.torque_on.load();
+      return result;
+    }
+    if (result.wall_s > timeout_s) return result;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+}
+
 int run(const Options& options, const ius::board::Board& board) {
   using namespace ius;
   using namespace ius::apps;
+  int exit_code = 0;
   const std::string state_shm =
       options.state_shm.empty() ? "/ius-" + board.name + "-state" : options.state_shm;
   const std::string mesh_shm =
@@ -122,6 +142,9 @@ int run(const Options& options, const ius::board::Board& board) {
     if (!warning.empty()) std::fprintf(stderr, "warning: %s\n", warning.c_str());
   }
   runtime::SpscRing<runtime::Command> commands(64);
+  runtime::SpscRing<runtime::CommandResult> results(64);
+  runtime::StopChannel stop_channel;
+  std::atomic<std::uint64_t> client_activity{0};
   auto stats = std::make_unique<runtime::CycleStatistics>(period_ns);
   runtime::RingLogger logger(1u << 14);
   logger.start(options.log);
@@ -158,10 +181,15 @@ int run(const Options& options, const ius::board::Board& board) {
     canopen::StartupStatus status = canopen::StartupStatus::kInProgress;
     const std::int64_t limit_cycles = static_cast<std::int64_t>(5.0 * board.control.rate_hz);
     for (std::int64_t c = 0; c < limit_cycles && status == canopen::StartupStatus::kInProgress &&
-                             !g_stop.load() && trigger.waitForCycle(tick);
+                             g_signal.load() == 0 && trigger.waitForCycle(tick);
          ++c) {
       status = can_io->startup();
       trigger.cycleDone(tick);
+    }
+    if (g_signal.load() != 0) {
+      std::fprintf(stderr, "ius-control: signal %s during CAN start-up: the drives were never "
+                   "enabled, exiting\n", strsignal(g_signal.load()));
+      return 0;
     }
     if (status != canopen::StartupStatus::kReady) {
       throw std::runtime_error("CAN start-up " +
@@ -174,20 +202,19 @@ int run(const Options& options, const ius::board::Board& board) {
   RobotIo* io = can_io.get();
   surface::SurfaceSlot surface_slot;
   ControlCore core(board, &surface_slot);
-  ControlLoop loop(board, trigger, commands, *stats, logger, &state_writer, io,
-                   io ? &core : nullptr);
+  OperatorLinks links;
+  links.commands = &commands;
+  links.results = &results;
+  links.stop = &stop_channel;
+  links.client_activity = &client_activity;
+  ControlLoop loop(board, trigger, links, *stats, logger, &state_writer, io, io ? &core : nullptr);
 
-  runtime::CommandServer server(
-      options.socket, runtime::commandLimitsFromBoard(board), commands, [&loop] {
-        const auto& s = loop.status();
-        return std::string("mode=") +
-               runtime::toString(static_cast<runtime::CommandType>(s.mode.load())) +
-               " cycle=" + std::to_string(s.cycle.load()) +
-               " last_command=" + std::to_string(s.last_command.load()) +
-               " io=" + (s.io_attached.load() ? "attached" : "none") + " safety=" +
-               safety::toString(static_cast<safety::SafetyState>(s.safety_state.load())) +
-               " force=" + std::to_string(s.normal_force_n.load());
-      });
+  // `status` is the supervising client's heartbeat too (the command-age watch in surface mode).
+  runtime::CommandServer server(options.socket, runtime::commandLimitsFromBoard(board), commands,
+                                [&loop, &client_activity] {
+                                  client_activity.fetch_add(1, std::memory_order_relaxed);
+                                  return describeStatus(loop.status());
+                                });
   server.start();
 
   MeshIngestHooks hooks;
@@ -234,15 +261,28 @@ int run(const Options& options, const ius::board::Board& board) {
     runtime::RtThread rt(rt_config, [&loop] { loop.run(); });
     runtime::printRtWarnings(rt.report());
     const std::int64_t start = runtime::monotonicNowNs();
-    while (!g_stop.load()) {
+    while (g_signal.load() == 0 && !loop.status().trigger_lost.load()) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
       if (options.duration_s > 0 &&
           static_cast<double>(runtime::monotonicNowNs() - start) * 1e-9 >= options.duration_s) {
         break;
       }
     }
-    // WIRING: a category-1 stop runs here before the trigger stops.
+    // Every way out (a signal, the end of --duration) runs the category-1 stop first: damped to
+    // rest, then torque off with the brakes on, before the loop ends.
+    if (!loop.status().trigger_lost.load()) {
+      const ShutdownStop stop =
+          runCategory1Stop(stop_channel, loop.status(), board.limits.stop1_duration_s);
+      std::fprintf(stderr, "ius-control: %s%s: category-1 stop %s in %.3f s\n",
+                   g_signal.load() ? "signal " : "end of run",
+                   g_signal.load() ? strsignal(g_signal.load()) : "",
+                   stop.torque_off ? "done, torque off" : "NOT confirmed", stop.wall_s);
+    }
     trigger.requestStop();
+  }
+  if (loop.status().trigger_lost.load()) {
+    std::fprintf(stderr, "ius-control: the cycle trigger was lost: %s\n", "no cycle from the trigger");
+    exit_code = 1;
   }
   ingest.stop();
   server.stop();
@@ -273,13 +313,14 @@ int run(const Options& options, const ius::board::Board& board) {
               static_cast<unsigned long long>(ingest.rejected()));
   const std::string error = runtime::exportCycleStatistics(*stats, options.stats);
   if (!error.empty()) std::fprintf(stderr, "warning: %s\n", error.c_str());
-  return 0;
+  return exit_code;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  const Options options = parseOptions(argc, argv);
+  Options options;
+  if (const auto exit_code = parseOptions(argc, argv, options)) return *exit_code;
   try {
     const ius::board::Board board = ius::board::loadBoard(options.board);
     if (options.check_rt) return checkRt(board);

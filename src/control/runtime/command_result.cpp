@@ -19,6 +19,7 @@ const char* toString(Refusal refusal) noexcept {
     case Refusal::kJointPosition: return "joint_position";
     case Refusal::kJointVelocity: return "joint_velocity";
     case Refusal::kJointAcceleration: return "joint_acceleration";
+    case Refusal::kProbeSpeed: return "probe_speed";
     case Refusal::kSetpointRejected: return "setpoint_rejected";
     case Refusal::kResetRefused: return "reset_refused";
     case Refusal::kNotAcknowledged: return "not_acknowledged";
@@ -64,6 +65,9 @@ std::string reason(const CommandResult& r) {
     case Refusal::kJointAcceleration:
       return joint + " peak acceleration = " + number(r.value) + " rad/s^2 is above the limit " +
              number(r.limit) + " rad/s^2: lengthen the duration";
+    case Refusal::kProbeSpeed:
+      return "probe peak speed = " + number(r.value) + " m/s is above the limit " +
+             number(r.limit) + " m/s: lengthen the duration";
     case Refusal::kSetpointRejected:
       return "setpoints = rejected (code " + number(r.value) + ") by the setpoint generator";
     case Refusal::kResetRefused:

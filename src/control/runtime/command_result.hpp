@@ -24,6 +24,7 @@ enum class Refusal : std::uint8_t {
   kJointPosition,      // a move target outside the joint range: index, value, limit
   kJointVelocity,      // the move's peak velocity above the joint's limit: index, value, limit
   kJointAcceleration,  // the move's peak acceleration above the limit: index, value, limit
+  kProbeSpeed,         // the move's peak probe speed above the limit: value, limit
   kSetpointRejected,   // the setpoint generator refused the pattern (value: its code)
   kResetRefused,       // reset could not re-enable the drives (value: the drive index, -1 all)
   kNotAcknowledged,    // server side: the RT loop did not answer in time
