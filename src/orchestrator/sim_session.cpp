@@ -130,7 +130,9 @@ void SimSession::startControl() {
                                         "--log",
                                         scratch_.path("rt.log"),
                                         "--stats",
-                                        scratch_.path("stats.txt")};
+                                        scratch_.path("stats.txt"),
+                                        "--tare-file",
+                                        scratch_.path("ft-tare.txt")};
   if (!options_.control_realtime) control_args.push_back("--no-rt");
   control_args.insert(control_args.end(), options_.control_args.begin(),
                       options_.control_args.end());

@@ -50,6 +50,10 @@ class CanRobotIo final : public RobotIo {
   void enableTorque() noexcept override;
   bool drivesEnabled() const noexcept override { return drives_enabled_; }
   void tareFt() noexcept override;
+  // Not RT: start from a stored tare (the caller checked its age).
+  void setFtTareOffset(const ft::Wrench& offset) {
+    if (ft_) ft_->setTareOffset(offset);
+  }
 
   // Times (s, on the I/O clock) the joints / the F/T were last received.
   double nowS() const noexcept override { return static_cast<double>(clock_->nowNs()) * 1e-9; }

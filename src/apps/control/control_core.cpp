@@ -33,6 +33,7 @@ const char* toString(TareState state) noexcept {
   switch (state) {
     case TareState::kNone: return "none";
     case TareState::kProvisional: return "provisional";
+    case TareState::kStored: return "stored";
     case TareState::kVerified: return "verified";
   }
   return "unknown";

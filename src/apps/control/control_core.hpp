@@ -74,7 +74,9 @@ struct ApplyOutcome {
   runtime::CommandResult result;
 };
 
-enum class TareState : std::uint8_t { kNone, kProvisional, kVerified };
+// kStored: a verified tare from an earlier run, loaded with its age (absolute forces, but not
+// verified for this run: surface commands still wait for a verified one).
+enum class TareState : std::uint8_t { kNone, kProvisional, kStored, kVerified };
 const char* toString(TareState state) noexcept;
 
 class ControlCore {
@@ -94,6 +96,8 @@ class ControlCore {
   ApplyOutcome apply(const runtime::Command& command) noexcept;
   // RT. The operator's stop (the stop channel, a signal): latched at the next step().
   void requestStop() noexcept { stop_requested_ = true; }
+  // Not RT, before the first step: the I/O carries a stored tare.
+  void useStoredTare() noexcept { tare_ = TareState::kStored; }
   // RT. One cycle.
   void step(const CoreInput& input, CoreOutput& output) noexcept;
   // RT. The result of a pending command, once known (true once per result).

@@ -90,7 +90,10 @@ void ControlLoop::run() noexcept {
       CoreOutput out;
       core_->step(in, out);
       tau_ = out.tau;
-      if (out.request_tare) io_->tareFt();
+      if (out.request_tare) {
+        io_->tareFt();
+        status_.tares.fetch_add(1, std::memory_order_release);
+      }
       if (out.request_enable) io_->enableTorque();
       if (!out.torque_enabled) io_->disableTorque();
       runtime::CommandResult deferred;

@@ -19,6 +19,7 @@
 #include "apps/control/can_robot_io.hpp"
 #include "apps/control/control_core.hpp"
 #include "apps/control/control_loop.hpp"
+#include "apps/control/ft_tare_store.hpp"
 #include "apps/control/mesh_distance.hpp"
 #include "apps/control/mesh_ingest.hpp"
 #include "apps/control/shared_clock_trigger.hpp"
@@ -29,6 +30,7 @@
 #include "control/runtime/command_server.hpp"
 #include "control/runtime/rt_check.hpp"
 #include "control/runtime/rt_thread.hpp"
+#include "control/runtime/socket_access.hpp"
 #include "control/runtime/stop_channel.hpp"
 #include "control/surface/board_build_params.hpp"
 #include "control/surface/surface_model.hpp"
@@ -48,7 +50,8 @@ struct Options {
   bool check_rt = false;
   bool rt = true;
   double duration_s = 0.0;  // 0: until a signal
-  std::string socket = "/tmp/ius-control.sock";
+  std::string socket = ius::runtime::defaultCommandSocketPath().string();
+  std::string socket_group;  // "" = the process's group
   std::string log = "ius-control-rt.log";
   std::string stats = "ius-control-stats.txt";
   std::string state_shm;  // default "/ius-<board>-state"
@@ -56,6 +59,8 @@ struct Options {
   std::string sim_clock;  // ius-sim's shared clock: lockstep on simulated time
   std::string bus_prefix;
   std::string io;  // "can" or "none"; default: can with --sim-clock or on hardware
+  std::string tare_file = "ius-control-ft-tare.txt";
+  double tare_max_age_s = 3600.0;
 };
 
 std::optional<int> parseOptions(int argc, char** argv, Options& options) {
@@ -66,6 +71,8 @@ std::optional<int> parseOptions(int argc, char** argv, Options& options) {
   app.add_option("--duration", options.duration_s, "run for S seconds (0: until a signal)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--socket", options.socket, "command socket path")->capture_default_str();
+  app.add_option("--socket-group", options.socket_group,
+                 "group allowed on the command socket (name or gid; default: the process's)");
   app.add_option("--log", options.log, "RT log file")->capture_default_str();
   app.add_option("--stats", options.stats, "cycle statistics file")->capture_default_str();
   app.add_option("--state-shm", options.state_shm, "robot-state channel (default /ius-<board>-state)");
@@ -76,6 +83,11 @@ std::optional<int> parseOptions(int argc, char** argv, Options& options) {
   app.add_option("--bus-prefix", options.bus_prefix, "virtual bus name prefix");
   app.add_option("--io", options.io, "robot I/O (default: can with --sim-clock or on hardware)")
       ->check(CLI::IsMember({"can", "none"}));
+  app.add_option("--tare-file", options.tare_file, "where a verified F/T tare is kept")
+      ->capture_default_str();
+  app.add_option("--tare-max-age", options.tare_max_age_s, "oldest stored tare used, s")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   if (const auto exit_code = ius::cli::parse(app, argc, argv)) return exit_code;
   options.rt = !no_rt;
   return std::nullopt;
@@ -202,6 +214,18 @@ int run(const Options& options, const ius::board::Board& board) {
   RobotIo* io = can_io.get();
   surface::SurfaceSlot surface_slot;
   ControlCore core(board, &surface_slot);
+  if (can_io && board.ft) {
+    std::string why;
+    if (const auto stored = loadStoredTare(options.tare_file, options.tare_max_age_s, why)) {
+      can_io->setFtTareOffset(stored->offset);
+      core.useStoredTare();
+      std::fprintf(stderr, "ius-control: F/T tare from '%s' (%.0f s old)\n",
+                   options.tare_file.c_str(), stored->age_s);
+    } else {
+      std::fprintf(stderr, "ius-control: %s: the F/T is tared at reset, verified out of contact\n",
+                   why.c_str());
+    }
+  }
   OperatorLinks links;
   links.commands = &commands;
   links.results = &results;
@@ -210,11 +234,18 @@ int run(const Options& options, const ius::board::Board& board) {
   ControlLoop loop(board, trigger, links, *stats, logger, &state_writer, io, io ? &core : nullptr);
 
   // `status` is the supervising client's heartbeat too (the command-age watch in surface mode).
+  runtime::ServerOptions server_options;
+  server_options.group = options.socket_group;
+  // A reset answers when the drives report Operation Enabled (ControlCore::kResetTimeout of the
+  // loop's clock, which may run slower than the wall clock in simulation).
+  server_options.ack_timeout_s = 2.0;
   runtime::CommandServer server(options.socket, runtime::commandLimitsFromBoard(board), commands,
+                                results, stop_channel,
                                 [&loop, &client_activity] {
                                   client_activity.fetch_add(1, std::memory_order_relaxed);
                                   return describeStatus(loop.status());
-                                });
+                                },
+                                server_options);
   server.start();
 
   MeshIngestHooks hooks;
@@ -261,8 +292,17 @@ int run(const Options& options, const ius::board::Board& board) {
     runtime::RtThread rt(rt_config, [&loop] { loop.run(); });
     runtime::printRtWarnings(rt.report());
     const std::int64_t start = runtime::monotonicNowNs();
+    std::uint64_t tares_stored = 0;
     while (g_signal.load() == 0 && !loop.status().trigger_lost.load()) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      // A verified tare (out of contact) is kept for the next start.
+      const std::uint64_t tares = loop.status().tares.load(std::memory_order_acquire);
+      if (can_io && can_io->ftDriver() && tares != tares_stored &&
+          loop.status().tare.load() == static_cast<std::uint32_t>(TareState::kVerified)) {
+        tares_stored = tares;
+        const std::string error = saveStoredTare(options.tare_file, can_io->ftDriver()->tareOffset());
+        if (!error.empty()) std::fprintf(stderr, "warning: F/T tare not stored: %s\n", error.c_str());
+      }
       if (options.duration_s > 0 &&
           static_cast<double>(runtime::monotonicNowNs() - start) * 1e-9 >= options.duration_s) {
         break;
@@ -292,9 +332,17 @@ int run(const Options& options, const ius::board::Board& board) {
   std::printf("log_records_written %llu count\nlog_records_dropped %llu count\n",
               static_cast<unsigned long long>(totals.written),
               static_cast<unsigned long long>(totals.dropped));
-  std::printf("commands_accepted %llu count\ncommands_rejected %llu count\n",
-              static_cast<unsigned long long>(server.accepted()),
-              static_cast<unsigned long long>(server.rejected()));
+  const runtime::ServerCounters counters = server.counters();
+  std::printf(
+      "commands_accepted %llu count\ncommands_rejected %llu count\n"
+      "commands_not_acknowledged %llu count\nclients_denied %llu count\n"
+      "clients_dropped_slow %llu count\nclients_idle_closed %llu count\n",
+      static_cast<unsigned long long>(counters.accepted),
+      static_cast<unsigned long long>(counters.rejected),
+      static_cast<unsigned long long>(counters.not_acknowledged),
+      static_cast<unsigned long long>(counters.denied),
+      static_cast<unsigned long long>(counters.dropped_slow_clients),
+      static_cast<unsigned long long>(counters.idle_closed));
   const auto& safety_data = core.safetyData();
   std::printf("safety_events %zu count\nsafety_state %s\n", safety_data.log.size(),
               safety::toString(safety_data.state));

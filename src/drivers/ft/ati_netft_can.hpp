@@ -59,6 +59,8 @@ class AtiNetFtCanDriver {
   // Software tare: the current (untared) wrench becomes zero.
   void tare();
   void clearTare() { tare_.setZero(); }
+  // A tare taken earlier (stored with its age by the caller) becomes the offset.
+  void setTareOffset(const Wrench& offset) { tare_ = offset; }
   // Recomputes staleness for `now` (processInputs does this too).
   void updateStale(std::int64_t now_ns);
 
