@@ -405,7 +405,13 @@ void ControlCore::step(const CoreInput& input, CoreOutput& output) noexcept {
   safety::SafetyOutput so;
   safety::safetyStep(safety_model_, safety_data_, si, so);
   stop_requested_ = false;  // latched by the monitor now
-  controller::noteAppliedTorque(controller_data_, so.tau);
+  if (so.torque_enabled) {
+    controller::noteAppliedTorque(controller_data_, so.tau);
+  } else {
+    // Torque off, the brakes hold the arm: when the drives come back they must take the hold
+    // torque at once (the brakes release), not ramp it up from zero while the arm sags.
+    controller_data_.has_previous = false;
+  }
   if (so.state != safety::SafetyState::kNormal && reset_pending_ && !input.drives_enabled) {
     // A watch tripped while the drives were coming up: the reset fails, torque stays off.
     reset_deadline_s_ = -1.0;
