@@ -1,4 +1,5 @@
 #include <set>
+#include <sstream>
 #include <utility>
 
 #include "board/board.hpp"
@@ -23,7 +24,8 @@ const Bus* Board::bus(const std::string& bus_name) const {
 
 namespace {
 
-// Checks that span sections: references between buses, drives and sensors.
+// Checks that span sections: references between buses, drives and sensors, force limits
+// against the F/T sensor's range.
 void crossCheck(const Board& board, const YamlField& root) {
   std::set<std::string> bus_names;
   for (const auto& bus : board.buses) {
@@ -31,25 +33,36 @@ void crossCheck(const Board& board, const YamlField& root) {
       root.at("buses").fail("unique bus names ('" + bus.name + "' appears twice)");
     }
   }
+  const YamlField drive_list = root.at("drives");
+  if (board.drives.size() != static_cast<std::size_t>(kArmDof)) {
+    drive_list.fail("one drive for each of the " + std::to_string(kArmDof) + " joints (found " +
+                    std::to_string(board.drives.size()) + ")");
+  }
   std::set<std::pair<std::string, int>> nodes;
   std::set<std::string> joints;
-  const auto drive_fields = root.find("drives");
+  const std::vector<YamlField> drive_fields = drive_list.sequence();
   for (std::size_t i = 0; i < board.drives.size(); ++i) {
     const Drive& drive = board.drives[i];
-    const YamlField field = drive_fields->sequence()[i];
+    const YamlField& field = drive_fields[i];
     if (board.bus(drive.bus) == nullptr) field.at("bus").fail("the name of a bus in 'buses'");
     if (!nodes.insert({drive.bus, drive.node_id}).second) {
       field.at("node_id").fail("a node id not used by another node on bus '" + drive.bus + "'");
     }
     if (!joints.insert(drive.joint).second) field.at("joint").fail("one drive per joint");
   }
-  if (!board.drives.empty() && board.drives.size() != static_cast<std::size_t>(kArmDof)) {
-    root.at("drives").fail("one drive for each of the " + std::to_string(kArmDof) + " joints");
-  }
   if (board.ft) {
     const YamlField ft_field = root.at("sensors").at("ft");
     if (board.bus(board.ft->bus) == nullptr)
       ft_field.at("bus").fail("the name of a bus in 'buses'");
+    // A limit the sensor cannot measure never trips: the reading saturates below it.
+    const YamlField force = root.at("limits").at("force");
+    std::ostringstream expected;
+    expected << "a force below the F/T sensor's range of " << board.ft->force_range_n
+             << " N (sensors.ft.force_range_n)";
+    for (const char* key : {"contact_warn_n", "contact_limit_n", "total_limit_n"}) {
+      const YamlField limit = force.at(key);
+      if (!(limit.number() < board.ft->force_range_n)) limit.fail(expected.str());
+    }
   }
 }
 
@@ -66,6 +79,7 @@ Board loadBoard(const std::filesystem::path& dir_or_file) {
   } catch (const YAML::Exception& error) {
     throw BoardError(file.string() + ": not valid YAML: " + error.what());
   }
+  rejectDuplicateKeys(document, file.string(), "");
   const YamlField root(document, file.string(), "");
   root.allowKeys({"name", "description", "simulated", "robot", "control", "gains", "limits", "scan",
                   "buses", "drives", "sensors", "plant"});
@@ -80,7 +94,7 @@ Board loadBoard(const std::filesystem::path& dir_or_file) {
   parseLimits(root.at("limits"), board.limits);
   if (auto scan = root.find("scan")) parseScan(*scan, board.scan);
   if (auto buses = root.find("buses")) parseBuses(*buses, board.buses);
-  if (auto drives = root.find("drives")) parseDrives(*drives, board.drives);
+  parseDrives(root.at("drives"), board.drives);
   if (auto sensors = root.find("sensors")) {
     sensors->allowKeys({"ft", "camera", "markers"});
     if (auto ft = sensors->find("ft")) board.ft = parseForceTorque(*ft);
@@ -96,6 +110,7 @@ Board loadBoard(const std::filesystem::path& dir_or_file) {
   }
   if (auto plant = root.find("plant")) parsePlant(*plant, board.plant.emplace());
   crossCheck(board, root);
+  checkAgainstUrdf(board, root);
   return board;
 }
 

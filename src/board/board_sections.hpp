@@ -1,6 +1,7 @@
 #pragma once
 // One parser per board section; each validates its own fields. Cross-section checks (a drive's
-// bus exists, node ids are unique) are in board_loader.cpp.
+// bus exists, node ids are unique, force limits within the F/T range) are in board_loader.cpp;
+// the checks against the URDF (drive order, joint limits) in board_urdf.cpp.
 #include <filesystem>
 
 #include "board/board.hpp"
@@ -21,5 +22,8 @@ ForceTorqueSensor parseForceTorque(const YamlField& field);
 Camera parseCamera(const YamlField& field);
 Markers parseMarkers(const YamlField& field);
 void parsePlant(const YamlField& field, PlantConfig& plant);  // board_plant.cpp
+// After every section is parsed: the URDF is a sound tree, the drives name its moving joints
+// base to flange, and the joint limits stay within its <limit>s (board_urdf.cpp).
+void checkAgainstUrdf(const Board& board, const YamlField& root);
 
 }  // namespace ius::board

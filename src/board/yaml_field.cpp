@@ -1,11 +1,54 @@
 #include "board/yaml_field.hpp"
 
+#include <cctype>
 #include <cmath>
+#include <map>
 #include <sstream>
 
 #include "board/board_error.hpp"
 
 namespace ius::board {
+
+namespace {
+
+constexpr const char* kNoLeadingZero =
+    "a number without a leading zero (a leading 0 reads as octal; write 0x.. for hex)";
+
+// "010", "-07", "00.5": a zero followed by another digit.
+bool hasLeadingZero(const std::string& raw) {
+  const std::size_t start = !raw.empty() && (raw[0] == '-' || raw[0] == '+') ? 1 : 0;
+  return raw.size() > start + 1 && raw[start] == '0' &&
+         std::isdigit(static_cast<unsigned char>(raw[start + 1]));
+}
+
+std::string lineOf(const YAML::Node& node) {
+  const YAML::Mark mark = node.Mark();
+  return mark.is_null() ? std::string("?") : std::to_string(mark.line + 1);
+}
+
+}  // namespace
+
+void rejectDuplicateKeys(const YAML::Node& node, const std::string& file, const std::string& path) {
+  const auto child_path = [&path](const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  };
+  if (node.IsMap()) {
+    std::map<std::string, std::string> first_line;  // key -> line of its first occurrence
+    for (const auto& item : node) {
+      const std::string key = item.first.IsScalar() ? item.first.Scalar() : "(complex key)";
+      const auto [it, inserted] = first_line.emplace(key, lineOf(item.first));
+      if (!inserted) {
+        throw BoardError(file + ": " + child_path(key) + ": duplicate key (lines " + it->second +
+                         " and " + lineOf(item.first) + "): expected each key once");
+      }
+      rejectDuplicateKeys(item.second, file, child_path(key));
+    }
+  } else if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      rejectDuplicateKeys(node[i], file, path + "[" + std::to_string(i) + "]");
+    }
+  }
+}
 
 YamlField::YamlField(YAML::Node node, std::string file, std::string path)
     : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
@@ -15,7 +58,15 @@ std::string YamlField::valueText() const {
   if (node_.IsScalar()) return "'" + node_.Scalar() + "'";
   YAML::Emitter emitter;
   emitter << YAML::Flow << node_;
-  return emitter.c_str();
+  // One line, and short: a whole drive list does not help the reader find the field.
+  std::string text;
+  for (const char c : std::string(emitter.c_str())) {
+    const char flat = c == '\n' ? ' ' : c;
+    if (!(flat == ' ' && !text.empty() && text.back() == ' ')) text += flat;
+  }
+  constexpr std::size_t kMaxValueText = 120;
+  if (text.size() > kMaxValueText) text = text.substr(0, kMaxValueText - 3) + "...";
+  return text;
 }
 
 void YamlField::fail(const std::string& expected) const {
@@ -77,6 +128,7 @@ bool YamlField::boolean() const {
 
 double YamlField::number() const {
   if (!node_.IsScalar()) fail("a number");
+  if (hasLeadingZero(node_.Scalar())) fail(kNoLeadingZero);
   std::istringstream stream(node_.Scalar());
   double value = 0.0;
   stream >> value;
@@ -111,6 +163,7 @@ long YamlField::integerIn(long low, long high) const {
       "an integer in [" + std::to_string(low) + ", " + std::to_string(high) + "]";
   if (!node_.IsScalar()) fail(expected);
   const std::string& raw = node_.Scalar();
+  if (hasLeadingZero(raw)) fail(kNoLeadingZero);
   std::size_t used = 0;
   long value = 0;
   try {

@@ -43,6 +43,8 @@ class YamlField {
 
   // Throws BoardError: "<file>: <path> = <value>: expected <expected>".
   [[noreturn]] void fail(const std::string& expected) const;
+  // Numbers: a leading zero ("010") is refused, since YAML 1.1 and std::stol read it as octal 8
+  // where the author meant 10; hex (0x..) stays allowed for CAN ids.
 
  private:
   std::string valueText() const;
@@ -51,6 +53,10 @@ class YamlField {
   std::string file_;
   std::string path_;
 };
+
+// Throws BoardError naming the path and both lines when a mapping anywhere below `node` holds a
+// key twice: yaml-cpp keeps both, and a lookup silently takes one of them.
+void rejectDuplicateKeys(const YAML::Node& node, const std::string& file, const std::string& path);
 
 template <int N>
 Eigen::Matrix<double, N, 1> YamlField::vector() const {

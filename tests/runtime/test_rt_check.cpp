@@ -1,3 +1,5 @@
+#include <sched.h>
+
 #include <catch2/catch.hpp>
 #include <string>
 #include <vector>
@@ -99,4 +101,41 @@ TEST_CASE("rt check: a development VM warns with the fix for each item", "[runti
   in.privileged = true;
   CHECK(item(ius::runtime::evaluateRtCheck(in), "rtprio").ok);
   CHECK_THAT(ius::runtime::formatRtCheck(items), Catch::Contains("summary 0 ok, 9 WARN"));
+}
+
+TEST_CASE("rt check: a refused SCHED_FIFO request fails rtprio even for root",
+          "[runtime][rt_check]") {
+  ius::runtime::RtCheckInputs in;
+  in.rt_priority = 80;
+  in.rtprio = ius::runtime::kUnlimited;
+  in.privileged = true;  // root in a container without CAP_SYS_NICE
+  in.sched_fifo_refusal = "Operation not permitted";
+  const auto refused = item(ius::runtime::evaluateRtCheck(in), "rtprio");
+  CHECK_FALSE(refused.ok);
+  CHECK_THAT(refused.value, Catch::Contains("SCHED_FIFO refused: Operation not permitted"));
+  in.sched_fifo_refusal = "";
+  const auto granted = item(ius::runtime::evaluateRtCheck(in), "rtprio");
+  CHECK(granted.ok);
+  CHECK_THAT(granted.value, Catch::Contains("SCHED_FIFO granted"));
+}
+
+TEST_CASE("rt check: the items without which latency has no bound are marked",
+          "[runtime][rt_check]") {
+  const auto items = ius::runtime::evaluateRtCheck(ius::runtime::RtCheckInputs{});
+  for (const char* name : {"preempt_rt", "isolated_cpus", "memlock", "rtprio"}) {
+    INFO(name);
+    CHECK(item(items, name).bounds_latency);
+  }
+  for (const char* name : {"nohz_full", "rcu_nocbs", "irqaffinity", "cpu_governor", "smt"}) {
+    INFO(name);
+    CHECK_FALSE(item(items, name).bounds_latency);
+  }
+}
+
+TEST_CASE("rt check: the SCHED_FIFO probe leaves the calling thread's policy alone",
+          "[runtime][rt_check]") {
+  const int before = sched_getscheduler(0);
+  const std::string refusal = ius::runtime::probeSchedFifo(1);
+  INFO("probe: '" << refusal << "'");
+  CHECK(sched_getscheduler(0) == before);
 }

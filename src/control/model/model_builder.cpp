@@ -1,13 +1,13 @@
 #include "control/model/model_builder.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <string>
 #include <vector>
 
-#include <urdf_parser/urdf_parser.h>
 #include <Eigen/Geometry>
+
+#include "board/urdf_chain.hpp"
 
 namespace ius::model {
 
@@ -73,26 +73,20 @@ void addFrame(Model& model, const std::string& name, int joint, const Transform&
 }  // namespace
 
 Model buildModel(const ChainSpec& spec) {
-  const urdf::ModelInterfaceSharedPtr urdf_model = urdf::parseURDFFile(spec.urdf_path);
-  if (!urdf_model) throw ModelError(spec.urdf_path + ": not a valid URDF");
+  std::string parse_error;
+  const auto urdf_model = board::parseUrdfFile(spec.urdf_path, parse_error);
+  if (!urdf_model) throw ModelError(spec.urdf_path + ": " + parse_error);
   if (!urdf_model->getLink(spec.base_link)) {
     throw ModelError(spec.urdf_path + ": no link named '" + spec.base_link + "' (base_link)");
   }
-  urdf::LinkConstSharedPtr tip = urdf_model->getLink(spec.tip_link);
-  if (!tip) throw ModelError(spec.urdf_path + ": no link named '" + spec.tip_link + "' (flange)");
-
-  // Collect the joints from the tip up to the base, then walk them base to tip.
-  std::vector<urdf::JointConstSharedPtr> chain;
-  for (urdf::LinkConstSharedPtr link = tip; link->name != spec.base_link;) {
-    urdf::JointConstSharedPtr joint = link->parent_joint;
-    if (!joint) {
-      throw ModelError(spec.urdf_path + ": '" + spec.tip_link + "' is not below '" +
-                       spec.base_link + "'");
-    }
-    chain.push_back(joint);
-    link = urdf_model->getLink(joint->parent_link_name);
+  if (!urdf_model->getLink(spec.tip_link)) {
+    throw ModelError(spec.urdf_path + ": no link named '" + spec.tip_link + "' (flange)");
   }
-  std::reverse(chain.begin(), chain.end());
+  // One walk for the loader and the builder: it visits each link once, so a cycle or a link
+  // with two parents is an error naming them, not an endless walk.
+  const board::UrdfChain found = board::findUrdfChain(*urdf_model, spec.base_link, spec.tip_link);
+  if (!found.ok()) throw ModelError(spec.urdf_path + ": " + found.error);
+  const std::vector<urdf::JointConstSharedPtr>& chain = found.joints;
 
   Model model;
   model.gravity = spec.gravity;

@@ -24,6 +24,8 @@ struct ChainSpec {
 
 // Builds the model of the chain base_link -> tip_link. It must hold exactly kDof revolute or
 // continuous joints; fixed joints are folded into the bodies. Throws ModelError with the reason.
+// A malformed URDF (a cycle, a link with two parent joints, a missing link, a tip not below the
+// base) is an error naming the joint or link; the walk visits each link once, so it cannot loop.
 Model buildModel(const ChainSpec& spec);
 
 // The chain the board describes: its URDF, flange, tool frames and payloads.

@@ -1,13 +1,17 @@
 #include "control/runtime/rt_check.hpp"
 
+#include <pthread.h>
+#include <sched.h>
 #include <sys/resource.h>
 #include <sys/utsname.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <charconv>
+#include <cstring>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 namespace ius::runtime {
 namespace {
@@ -117,6 +121,7 @@ std::vector<RtCheckItem> evaluateRtCheck(const RtCheckInputs& in) {
     item.value = "uname -v '" + std::string(trim(in.uname_version)) + "', /sys/kernel/realtime " +
                  (in.sys_realtime ? "'" + std::string(trim(*in.sys_realtime)) + "'" : "absent");
     if (!item.ok) item.advice = "boot a PREEMPT_RT kernel (Debian: linux-image-rt-amd64)";
+    item.bounds_latency = true;
     items.push_back(item);
   }
   {
@@ -130,6 +135,7 @@ std::vector<RtCheckItem> evaluateRtCheck(const RtCheckInputs& in) {
     item.value =
         "'" + std::string(in.isolated ? trim(*in.isolated) : "absent") + "' (rt_cpu " + cpu + ")";
     if (!item.ok) item.advice = "isolcpus=" + cpu + " on the kernel command line";
+    item.bounds_latency = true;
     items.push_back(item);
   }
   {
@@ -187,6 +193,7 @@ std::vector<RtCheckItem> evaluateRtCheck(const RtCheckInputs& in) {
         ""};
     if (!item.ok)
       item.advice = "LimitMEMLOCK=infinity (systemd) or memlock unlimited (limits.conf)";
+    item.bounds_latency = true;
     items.push_back(item);
   }
   {
@@ -199,12 +206,31 @@ std::vector<RtCheckItem> evaluateRtCheck(const RtCheckInputs& in) {
             " (rt_priority " + std::to_string(in.rt_priority) + ")" +
             (in.privileged ? " (privileged)" : ""),
         ""};
+    // A real request beats the rlimit arithmetic: root in a container may lack CAP_SYS_NICE.
+    if (in.sched_fifo_refusal) {
+      item.ok = in.sched_fifo_refusal->empty();
+      item.value +=
+          item.ok ? ", SCHED_FIFO granted" : ", SCHED_FIFO refused: " + *in.sched_fifo_refusal;
+    }
     if (!item.ok)
       item.advice =
           "LimitRTPRIO=" + std::to_string(in.rt_priority) + " (systemd) or rtprio in limits.conf";
+    item.bounds_latency = true;
     items.push_back(item);
   }
   return items;
+}
+
+std::string probeSchedFifo(int priority) {
+  std::string refusal;
+  std::thread probe([&refusal, priority] {
+    sched_param param{};
+    param.sched_priority = priority;
+    const int error = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);
+    if (error != 0) refusal = std::strerror(error);
+  });
+  probe.join();
+  return refusal;
 }
 
 RtCheckInputs readRtCheckInputs(int rt_cpu, int rt_priority) {
@@ -229,6 +255,7 @@ RtCheckInputs readRtCheckInputs(int rt_cpu, int rt_priority) {
     in.rtprio = limit.rlim_cur == RLIM_INFINITY ? kUnlimited : limit.rlim_cur;
   }
   in.privileged = geteuid() == 0;
+  in.sched_fifo_refusal = probeSchedFifo(rt_priority);
   return in;
 }
 

@@ -1,7 +1,13 @@
 #pragma once
-// `ius-control --check-rt`: what on this machine helps or hurts the RT loop. The inputs are the
-// texts of a few kernel files and two rlimits (readRtCheckInputs gathers them); evaluating them
-// is pure, so the parsers are tested on sample file contents.
+// `ius-control --check-rt` and the RT part of the start-up checks (apps/checks): what on this
+// machine helps or hurts the RT loop. The inputs are the texts of a few kernel files, two rlimits
+// and a SCHED_FIFO probe (readRtCheckInputs gathers them); evaluating them is pure, so the
+// parsers are tested on sample file contents.
+//
+// Each item says whether the loop's latency has a bound at all without it (bounds_latency:
+// PREEMPT_RT, the isolated rt_cpu, locked memory, SCHED_FIFO at rt_priority) or whether it is
+// tuning that narrows the jitter (nohz_full, rcu_nocbs, irqaffinity, governor, SMT). The start-up
+// checks fail a non-simulated board on the first kind and warn on the second.
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -39,17 +45,25 @@ struct RtCheckInputs {
   std::uint64_t memlock_bytes = 0;          // RLIMIT_MEMLOCK soft limit (kUnlimited)
   std::uint64_t rtprio = 0;                 // RLIMIT_RTPRIO soft limit
   bool privileged = false;                  // euid 0 / CAP_SYS_NICE: rlimits do not bind
+  // The result of really asking for SCHED_FIFO at rt_priority (probeSchedFifo): nullopt when not
+  // probed, then the rlimit decides; else "" when granted or the refusal (strerror).
+  std::optional<std::string> sched_fifo_refusal;
 };
 
 struct RtCheckItem {
   std::string name;  // preempt_rt, isolated_cpus, nohz_full, rcu_nocbs, irqaffinity,
                      // cpu_governor, smt, memlock, rtprio
   bool ok = false;
-  std::string value;   // what was found
-  std::string advice;  // what to change when !ok
+  std::string value;            // what was found
+  std::string advice;           // what to change when !ok
+  bool bounds_latency = false;  // without it the cycle time has no bound (see the top)
 };
 
 std::vector<RtCheckItem> evaluateRtCheck(const RtCheckInputs& inputs);
+// Starts a short-lived thread that asks for SCHED_FIFO at `priority` and ends: "" when granted,
+// else the reason. Leaves the calling thread's policy alone.
+std::string probeSchedFifo(int priority);
+// Reads this machine, including the SCHED_FIFO probe.
 RtCheckInputs readRtCheckInputs(int rt_cpu, int rt_priority);
 // One line per item: "<name> ok|WARN <value>[ -- <advice>]", then a summary line.
 std::string formatRtCheck(const std::vector<RtCheckItem>& items);
