@@ -1,9 +1,13 @@
 #include "ipc/mesh_channel.hpp"
 
+#include <unistd.h>
+
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <limits>
 #include <new>
+#include <random>
 
 #include "ipc/crc32.hpp"
 
@@ -18,6 +22,19 @@ std::string hex(std::uint64_t value) {
   char text[24];
   std::snprintf(text, sizeof(text), "0x%llx", static_cast<unsigned long long>(value));
   return text;
+}
+
+// Distinct for every channel creation: random bits mixed with the time and the pid (in case
+// random_device is deterministic on some platform), never 0.
+std::uint64_t newChannelNonce() {
+  std::random_device device;
+  std::uint64_t nonce = (std::uint64_t{device()} << 32) ^ device();
+  nonce ^= static_cast<std::uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count());
+  nonce ^= static_cast<std::uint64_t>(getpid()) << 20;
+  std::seed_seq seed{static_cast<std::uint32_t>(nonce), static_cast<std::uint32_t>(nonce >> 32)};
+  std::mt19937_64 mix(seed);
+  nonce = mix();
+  return nonce == 0 ? 1 : nonce;
 }
 
 }  // namespace
@@ -48,6 +65,18 @@ const char* toString(MeshPollStatus status) {
   return "unknown";
 }
 
+const char* toString(MeshChannelState state) {
+  switch (state) {
+    case MeshChannelState::kCurrent:
+      return "current";
+    case MeshChannelState::kReplaced:
+      return "replaced";
+    case MeshChannelState::kUnlinked:
+      return "unlinked";
+  }
+  return "unknown";
+}
+
 MeshWriter::MeshWriter(const std::string& shm_name, const MeshCapacity& capacity)
     : capacity_(capacity), slot_bytes_(meshSlotBytes(capacity)) {
   if (capacity.max_vertices == 0 || capacity.max_vertices > kMeshMaxVerticesBound ||
@@ -66,6 +95,8 @@ MeshWriter::MeshWriter(const std::string& shm_name, const MeshCapacity& capacity
   header->slot_bytes.store(slot_bytes_, std::memory_order_relaxed);
   header->published_slot.store(1, std::memory_order_relaxed);  // the first publish fills slot 0
   header->publish_count.store(0, std::memory_order_relaxed);
+  nonce_ = newChannelNonce();
+  header->channel_nonce.store(nonce_, std::memory_order_relaxed);
   for (std::uint32_t slot = 0; slot < 2; ++slot) {
     new (meshSlot(region_.data(), slot, slot_bytes_)) MeshSlotHeader{};
   }
@@ -142,6 +173,8 @@ MeshReader::MeshReader(const std::string& shm_name, const geometry::MeshLimits& 
     throw IpcError(where + "max_triangles = " + std::to_string(capacity_.max_triangles) +
                    " exceeds the bound " + std::to_string(kMeshMaxTrianglesBound));
   }
+  nonce_ = header->channel_nonce.load(std::memory_order_relaxed);
+  if (nonce_ == 0) throw IpcError(where + "channel_nonce = 0: the writer did not set it");
   slot_bytes_ = header->slot_bytes.load(std::memory_order_relaxed);
   if (slot_bytes_ != meshSlotBytes(capacity_) || region_.size() < meshChannelBytes(capacity_)) {
     throw IpcError(where + "slot_bytes = " + std::to_string(slot_bytes_) + " / region size " +
@@ -149,6 +182,34 @@ MeshReader::MeshReader(const std::string& shm_name, const geometry::MeshLimits& 
                    std::to_string(meshSlotBytes(capacity_)) + " / " +
                    std::to_string(meshChannelBytes(capacity_)) + ")");
   }
+}
+
+MeshChannelCheck MeshReader::checkChannel() const {
+  MeshChannelCheck check;
+  const auto* header = static_cast<const MeshChannelHeader*>(region_.data());
+  const std::uint64_t nonce = header->channel_nonce.load(std::memory_order_acquire);
+  if (nonce != nonce_) {
+    check.state = MeshChannelState::kReplaced;
+    check.detail = "channel_nonce " + hex(nonce_) + " -> " + hex(nonce) +
+                   " (the region was re-initialised in place)";
+    return check;
+  }
+  std::optional<ShmIdentity> named;
+  try {
+    named = shmIdentity(region_.name());
+  } catch (const IpcError& error) {
+    check.detail = error.what();  // cannot tell: keep the channel we have
+    return check;
+  }
+  if (!named) {
+    check.state = MeshChannelState::kUnlinked;
+    check.detail = "'" + region_.name() + "' no longer exists (its writer stopped)";
+  } else if (!(*named == region_.identity())) {
+    check.state = MeshChannelState::kReplaced;
+    check.detail = "'" + region_.name() + "' is a new region (" + region_.identity().describe() +
+                   " -> " + named->describe() + ")";
+  }
+  return check;
 }
 
 MeshReader::CopyOutcome MeshReader::copySlot(std::uint32_t slot_index, std::uint64_t& version,
@@ -223,11 +284,14 @@ MeshPollResult MeshReader::poll(int attempts) {
     if (header->publish_count.load(std::memory_order_acquire) == 0) return result;
     const std::uint32_t slot_index = header->published_slot.load(std::memory_order_acquire);
     if (slot_index > 1) {
+      if (reported_bad_slot_ == slot_index) return result;  // said once; a new value is news
+      reported_bad_slot_ = slot_index;
       result.status = MeshPollStatus::kRejected;
       result.error = "published_slot = " + std::to_string(slot_index) + ", expected 0 or 1";
       ++rejected_;
       return result;
     }
+    reported_bad_slot_.reset();
     const MeshSlotHeader* slot = meshSlot(region_.data(), slot_index, slot_bytes_);
     const std::uint64_t newest = slot->mesh_version.load(std::memory_order_acquire);
     if (newest == last_seen_version_ && !(slot->sequence.load(std::memory_order_acquire) & 1u)) {

@@ -5,6 +5,9 @@
 // The reader is the gate: it accepts a mesh only if it was copied untorn, its header is right
 // (magic, format version, counts within capacity), its checksum matches and validateMesh()
 // passes; otherwise it reports an error naming the field and value and keeps the last good mesh.
+// Each bad mesh (and each bad published_slot value) is reported once, not on every poll.
+// A restarted writer makes a new channel under the same name: MeshReader::checkChannel() tells,
+// and the owner of the reader opens a new one (MeshIngest does).
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -25,6 +28,7 @@ class MeshWriter {
   std::optional<std::string> publish(const geometry::TriangleMesh& mesh);
 
   std::uint64_t lastVersion() const { return version_; }
+  std::uint64_t channelNonce() const { return nonce_; }
   const MeshCapacity& capacity() const { return capacity_; }
   void* rawRegion() const { return region_.data(); }  // tests corrupt slots through it
 
@@ -32,6 +36,7 @@ class MeshWriter {
   SharedMemoryRegion region_;
   MeshCapacity capacity_;
   std::size_t slot_bytes_;
+  std::uint64_t nonce_ = 0;
   std::uint64_t version_ = 0;
 };
 
@@ -50,6 +55,18 @@ struct MeshPollResult {
 
 const char* toString(MeshPollStatus status);
 
+// Is the channel a reader maps still the one its name refers to?
+enum class MeshChannelState {
+  kCurrent,   // yes (or it cannot be told: shm_open failed for a reason other than ENOENT)
+  kReplaced,  // a new writer: another object under the name, or a new nonce in this one
+  kUnlinked,  // the name is gone: the writer stopped and no new one is up yet
+};
+struct MeshChannelCheck {
+  MeshChannelState state = MeshChannelState::kCurrent;
+  std::string detail;  // what changed, e.g. "dev 24 inode 7 -> dev 24 inode 9"
+};
+const char* toString(MeshChannelState state);
+
 class MeshReader {
  public:
   // Opens an existing channel; throws IpcError if its header (magic, format version, capacity
@@ -64,6 +81,12 @@ class MeshReader {
   std::uint64_t lastGoodVersion() const { return last_good_version_; }
   std::uint64_t rejectedCount() const { return rejected_; }
   std::uint64_t tornRetries() const { return torn_retries_; }
+  std::uint64_t channelNonce() const { return nonce_; }
+  const ShmIdentity& regionIdentity() const { return region_.identity(); }
+
+  // Non-RT (one shm_open and fstat). Compares the nonce in the mapped header with the one read
+  // at open, and the object under the name with the mapped one.
+  MeshChannelCheck checkChannel() const;
 
  private:
   enum class CopyOutcome { kCopied, kTorn, kRejected };
@@ -73,10 +96,12 @@ class MeshReader {
   geometry::MeshLimits limits_;
   MeshCapacity capacity_;
   std::size_t slot_bytes_ = 0;
+  std::uint64_t nonce_ = 0;
   geometry::TriangleMesh scratch_;
   std::optional<geometry::TriangleMesh> last_good_;
   std::uint64_t last_good_version_ = 0;
-  std::uint64_t last_seen_version_ = 0;  // accepted or rejected: not reported again
+  std::uint64_t last_seen_version_ = 0;             // accepted or rejected: not reported again
+  std::optional<std::uint32_t> reported_bad_slot_;  // a bad published_slot reported once
   std::uint64_t rejected_ = 0;
   std::uint64_t torn_retries_ = 0;
 };

@@ -8,6 +8,10 @@
 // is lapped by two publishes notices and retries instead of returning a torn mesh. The checksum
 // covers version, counts and the payload, and catches what the sequence cannot (a writer that
 // crashed mid-copy, memory scribbles).
+//
+// Every channel carries a random nonce written once at creation: a reader that finds another
+// nonce (a writer re-initialised the region in place) or another object under the name (a
+// writer restarted: unlinked and recreated it, see SharedMemoryRegion) reopens the channel.
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -16,7 +20,7 @@ namespace ius::ipc {
 
 inline constexpr std::uint64_t kMeshChannelMagic = 0x3148534D53535549ULL;  // "IUSSMSH1"
 inline constexpr std::uint64_t kMeshSlotMagic = 0x544F4C5348534D49ULL;     // "IMSHSLOT"
-inline constexpr std::uint32_t kMeshFormatVersion = 1;
+inline constexpr std::uint32_t kMeshFormatVersion = 2;                     // 2: channel_nonce
 
 // Compile-time bound on a channel's capacity (perception meshes are decimated below it).
 inline constexpr std::uint32_t kMeshMaxVerticesBound = 200'000;
@@ -35,6 +39,7 @@ struct MeshChannelHeader {
   std::atomic<std::uint32_t> published_slot;  // 0 or 1
   std::atomic<std::uint64_t> publish_count;   // 0: nothing published yet
   std::atomic<std::uint64_t> slot_bytes;      // stride between slots
+  std::atomic<std::uint64_t> channel_nonce;   // random, fixed at creation; never 0
 };
 
 struct alignas(64) MeshSlotHeader {

@@ -16,7 +16,30 @@ namespace {
   throw IpcError("shared memory '" + name + "': " + call + " failed: " + std::strerror(error));
 }
 
+ShmIdentity identityOf(const struct stat& info) {
+  return {static_cast<std::uint64_t>(info.st_dev), static_cast<std::uint64_t>(info.st_ino)};
+}
+
 }  // namespace
+
+std::string ShmIdentity::describe() const {
+  return "dev " + std::to_string(device) + " inode " + std::to_string(inode);
+}
+
+std::optional<ShmIdentity> shmIdentity(const std::string& name) {
+  checkShmName(name);
+  const int fd = shm_open(name.c_str(), O_RDONLY, 0);
+  if (fd < 0) {
+    if (errno == ENOENT) return std::nullopt;
+    fail(name, "shm_open", errno);
+  }
+  struct stat info {};
+  const int result = fstat(fd, &info);
+  const int error = errno;
+  close(fd);
+  if (result != 0) fail(name, "fstat", error);
+  return identityOf(info);
+}
 
 void checkShmName(const std::string& name) {
   if (name.size() < 2 || name.size() > 250 || name[0] != '/' ||
@@ -38,6 +61,13 @@ SharedMemoryRegion SharedMemoryRegion::create(const std::string& name, std::size
     shm_unlink(name.c_str());
     fail(name, "ftruncate", error);
   }
+  struct stat info {};
+  if (fstat(fd, &info) != 0) {
+    const int error = errno;
+    close(fd);
+    shm_unlink(name.c_str());
+    fail(name, "fstat", error);
+  }
   void* data = mmap(nullptr, size, PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0);
   const int error = errno;
   close(fd);
@@ -49,6 +79,7 @@ SharedMemoryRegion SharedMemoryRegion::create(const std::string& name, std::size
   region.name_ = name;
   region.data_ = data;
   region.size_ = size;
+  region.identity_ = identityOf(info);
   region.owner_ = true;
   return region;
 }
@@ -79,6 +110,7 @@ SharedMemoryRegion SharedMemoryRegion::open(const std::string& name, bool writab
   region.name_ = name;
   region.data_ = data;
   region.size_ = size;
+  region.identity_ = identityOf(info);
   region.owner_ = false;
   return region;
 }
@@ -87,6 +119,7 @@ SharedMemoryRegion::SharedMemoryRegion(SharedMemoryRegion&& other) noexcept
     : name_(std::move(other.name_)),
       data_(std::exchange(other.data_, nullptr)),
       size_(std::exchange(other.size_, 0)),
+      identity_(std::exchange(other.identity_, {})),
       owner_(std::exchange(other.owner_, false)) {}
 
 SharedMemoryRegion& SharedMemoryRegion::operator=(SharedMemoryRegion&& other) noexcept {
@@ -95,6 +128,7 @@ SharedMemoryRegion& SharedMemoryRegion::operator=(SharedMemoryRegion&& other) no
     name_ = std::move(other.name_);
     data_ = std::exchange(other.data_, nullptr);
     size_ = std::exchange(other.size_, 0);
+    identity_ = std::exchange(other.identity_, {});
     owner_ = std::exchange(other.owner_, false);
   }
   return *this;
@@ -106,9 +140,18 @@ SharedMemoryRegion::~SharedMemoryRegion() {
 
 void SharedMemoryRegion::release() noexcept {
   if (data_ != nullptr) munmap(data_, size_);
-  if (owner_) shm_unlink(name_.c_str());
+  if (owner_) {
+    // Unlink only our own object: a writer restarted meanwhile owns the name now, and removing
+    // it would cut its readers off. (A creator that replaces the name between this check and
+    // the unlink still loses it: a window of two system calls.)
+    try {
+      if (shmIdentity(name_) == std::optional<ShmIdentity>(identity_)) shm_unlink(name_.c_str());
+    } catch (...) {  // cannot tell whose object the name is: leave it alone
+    }
+  }
   data_ = nullptr;
   size_ = 0;
+  identity_ = {};
   owner_ = false;
 }
 

@@ -1,1 +1,18 @@
 ius_add_test(test_mesh_distance SOURCES test_mesh_distance.cpp LIBS ius_control_app ius_surface ius_geometry)
+ius_add_test(test_mesh_ingest SOURCES test_mesh_ingest.cpp test_surface_swap.cpp
+             LIBS ius_control_app ius_surface ius_geometry ius_ipc ius_board)
+if(TARGET ius_bus_sim)  # the dome exactly as ius-sim builds it
+  target_link_libraries(test_mesh_ingest PRIVATE ius_bus_sim)
+  target_compile_definitions(test_mesh_ingest PRIVATE IUS_HAVE_BUS_SIM)
+endif()
+# The real cortex meshes (see their README); the tests that read them are built only when present.
+set(IUS_CORTEX_DATA_DIR "/work/shared/data" CACHE PATH "Directory of cortex_cap.ply and cortex_hemisphere.ply")
+if(EXISTS "${IUS_CORTEX_DATA_DIR}/cortex_cap.ply")
+  target_compile_definitions(test_mesh_ingest PRIVATE IUS_CORTEX_DATA_DIR="${IUS_CORTEX_DATA_DIR}")
+endif()
+if(TARGET ius-control)
+  ius_add_test(test_mesh_ingest_process SOURCES test_mesh_ingest_process.cpp
+               LIBS ius_orchestrator ius_ipc ius_geometry LABELS multiprocess)
+  target_compile_definitions(test_mesh_ingest_process PRIVATE IUS_CONTROL_BIN="$<TARGET_FILE:ius-control>")
+  add_dependencies(test_mesh_ingest_process ius-control)
+endif()

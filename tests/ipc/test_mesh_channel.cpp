@@ -137,7 +137,7 @@ TEST_CASE("mesh channel: a bad format version is rejected", "[ipc][mesh]") {
         REQUIRE_FALSE(w.publish(gridMeshFor(5)).has_value());
         publishedSlot(w)->format_version.store(9);
       },
-      "slot format_version = 9, expected 1");
+      "slot format_version = 9, expected " + std::to_string(ius::ipc::kMeshFormatVersion));
 }
 
 TEST_CASE("mesh channel: a payload changed after publishing fails the checksum", "[ipc][mesh]") {
@@ -156,9 +156,14 @@ TEST_CASE("mesh channel: a region that is not a mesh channel is refused", "[ipc]
   CHECK_THROWS_WITH(ius::ipc::MeshReader(name), Catch::Contains("magic = 0x0, expected 0x"));
   auto* header = static_cast<ius::ipc::MeshChannelHeader*>(region.data());
   header->magic.store(ius::ipc::kMeshChannelMagic);
-  header->format_version.store(2);
-  CHECK_THROWS_WITH(ius::ipc::MeshReader(name), Catch::Contains("format_version = 2, expected 1"));
-  header->format_version.store(1);
+  header->format_version.store(ius::ipc::kMeshFormatVersion + 7);
+  CHECK_THROWS_WITH(
+      ius::ipc::MeshReader(name),
+      Catch::Contains("format_version = " + std::to_string(ius::ipc::kMeshFormatVersion + 7) +
+                      ", expected " + std::to_string(ius::ipc::kMeshFormatVersion)));
+  header->format_version.store(ius::ipc::kMeshFormatVersion);
+  CHECK_THROWS_WITH(ius::ipc::MeshReader(name), Catch::Contains("channel_nonce = 0"));
+  header->channel_nonce.store(42);
   header->max_vertices.store(16);
   header->max_triangles.store(16);
   header->slot_bytes.store(64);
