@@ -3,6 +3,7 @@
 
 #include <atomic>
 #include <catch2/catch.hpp>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -100,6 +101,9 @@ TEST_CASE("external clock trigger: stop releases a waiting RT thread and a waiti
   rt.join();
   owner.join();
   CHECK(rt_returned.load());
+  // A requested stop is not a lost trigger: the process ends normally, not with a failure.
+  CHECK_FALSE(trigger.lost());
+  CHECK(std::string(trigger.lostReason()).empty());
 }
 
 TEST_CASE("rt thread: affinity applied or refused with a warning naming the CPU",

@@ -3,3 +3,10 @@ ius_add_test(test_sim_plant
           test_lockstep_loop.cpp
   LIBS ius_lockstep ius_plant ius_model ius_board
   LABELS sim)
+
+# Issue 10 items 11 and 12: the two sides losing each other (the controller's cycle trigger
+# against a stopped simulator; a drive emulator whose master stopped).
+ius_add_test(test_sim_master_loss
+  SOURCES test_shared_clock_trigger.cpp test_drive_master_loss.cpp
+  LIBS ius_control_app ius_device_emulators ius_can
+  LABELS sim)

@@ -41,7 +41,7 @@ TEST_CASE("The loop delays each torque by one cycle and samples at the board rat
                   std::invalid_argument);
 }
 
-TEST_CASE("Closed on gravity compensation the loop holds the arm; braking holds it too") {
+TEST_CASE("Closed on gravity compensation the loop holds the arm, braking holds it too") {
   const auto board = ius::sim::testing::simBoard();
   Plant plant(board);
   const JointVector q0 = ius::sim::testing::homePosture();

@@ -84,7 +84,7 @@ TEST_CASE("The plant rejects a board it cannot simulate") {
   CHECK_THROWS_AS(Plant(no_urdf), ius::sim::PlantError);
 }
 
-TEST_CASE("Torques saturate at the board's limits; bad torques and steps are rejected") {
+TEST_CASE("Torques saturate at the board's limits, bad torques and steps are rejected") {
   const auto board = ius::sim::testing::simBoard();
   Plant plant(board);
   JointVector tau;

@@ -2,18 +2,62 @@
 
 #include <time.h>
 
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+
 namespace ius::apps {
 
-SharedClockTrigger::SharedClockTrigger(const can::Clock& clock, can::SharedClock& done,
-                                       std::int64_t period_ns)
-    : clock_(clock), done_(done), period_ns_(period_ns) {}
+namespace {
+// The poll interval grows with the wait: short while the simulator keeps up (lockstep speed),
+// longer once it has stalled (a loaded machine or a dead simulator: little CPU either way).
+constexpr std::int64_t kFastPollNs = 5'000;
+constexpr std::int64_t kSlowPollNs = 100'000;
+constexpr std::int64_t kIdlePollNs = 1'000'000;
+constexpr std::int64_t kSlowAfterNs = 1'000'000;
+constexpr std::int64_t kIdleAfterNs = 100'000'000;
+
+std::int64_t pollInterval(std::int64_t waited_ns) noexcept {
+  if (waited_ns < kSlowAfterNs) return kFastPollNs;
+  return waited_ns < kIdleAfterNs ? kSlowPollNs : kIdlePollNs;
+}
+
+void pause(std::int64_t ns) noexcept {
+  const timespec ts{0, static_cast<long>(ns)};
+  nanosleep(&ts, nullptr);
+}
+}  // namespace
+
+SharedClockTrigger::SharedClockTrigger(const can::SharedClock& clock, can::SharedClock& done,
+                                       std::int64_t period_ns, double lost_after_s)
+    : clock_(clock),
+      done_(done),
+      period_ns_(period_ns),
+      lost_after_ns_(static_cast<std::int64_t>(lost_after_s * 1e9)) {
+  if (period_ns <= 0) {
+    throw std::invalid_argument("shared clock trigger: period_ns " + std::to_string(period_ns) +
+                                " is not positive");
+  }
+  if (!(lost_after_s > 0.0)) {
+    throw std::invalid_argument("shared clock trigger: lost_after_s " +
+                                std::to_string(lost_after_s) + " is not positive");
+  }
+}
 
 bool SharedClockTrigger::waitForCycle(runtime::CycleTick& tick) noexcept {
+  if (lost()) return false;
   if (next_ns_ < 0) next_ns_ = clock_.nowNs();  // the simulator waits at this boundary
+  std::int64_t wait_start = -1;
   while (clock_.nowNs() < next_ns_) {
     if (stop_.load(std::memory_order_relaxed)) return false;
-    timespec pause{0, 5000};
-    nanosleep(&pause, nullptr);
+    const std::int64_t now = runtime::monotonicNowNs();
+    if (wait_start < 0) wait_start = now;
+    const std::int64_t waited = now - wait_start;
+    if (waited > lost_after_ns_) {
+      declareLost(waited);
+      return false;
+    }
+    pause(pollInterval(waited));
   }
   if (stop_.load(std::memory_order_relaxed)) return false;
   tick.cycle = cycle_++;
@@ -28,6 +72,19 @@ bool SharedClockTrigger::waitForCycle(runtime::CycleTick& tick) noexcept {
 void SharedClockTrigger::cycleDone(const runtime::CycleTick& tick) noexcept {
   done_.set(tick.time_ns);
   next_ns_ = tick.time_ns + period_ns_;
+}
+
+void SharedClockTrigger::declareLost(std::int64_t waited_ns) noexcept {
+  std::snprintf(lost_reason_, sizeof(lost_reason_),
+                "the simulator's clock '%s' stopped at %.6f s and did not reach the next cycle "
+                "(%.6f s) within %.1f s of wall time: ius-sim is gone or hung",
+                clock_.name().c_str(), static_cast<double>(clock_.nowNs()) * 1e-9,
+                static_cast<double>(next_ns_) * 1e-9, static_cast<double>(waited_ns) * 1e-9);
+  lost_.store(true, std::memory_order_release);
+}
+
+const char* SharedClockTrigger::lostReason() const noexcept {
+  return lost() ? lost_reason_ : "";
 }
 
 }  // namespace ius::apps

@@ -1,14 +1,19 @@
 // ius-sim: the CAN bus simulator. The MuJoCo plant with the brain dome on the table, behind one
 // CiA 402 drive emulator per drive and an ATI F/T emulator on the board's (virtual) buses, all on
-// a shared simulated clock that this process owns.
-//   ius-sim [--board DIR] [--duration S] [--realtime] [--clock NAME] [--bus-prefix P]
-//           [--mesh-shm NAME] [--no-mesh] [--start crown|posture] [--height M] [--wait S]
-//           [--silence-node N --silence-at S]
+// a shared simulated clock that this process owns. `ius-sim --help` lists the options.
 // Lockstep: the controller (ius-control --sim-clock NAME) writes the simulated time of each
 // cycle it has finished to the clock "<NAME>_done"; before moving past a control-period
 // boundary the simulator waits for that cycle, so the whole run is deterministic in simulated
 // time and runs as fast as both processes allow (or no faster than the wall clock with
 // --realtime). The phantom mesh is published on the mesh channel, standing in for perception.
+// Losing the controller: before its first cycle the simulator waits up to --wait s of wall
+// time (then exits 1). Once it has run, a controller that finishes no cycle for
+// --controller-timeout s of wall time is taken as gone: the simulator then runs on in real time
+// without it (no SYNC, no RPDOs), so the drives' own SYNC-loss reaction (torque off, brake,
+// EMCY) plays out on the plant, for --after-loss simulated seconds (or to --duration), and
+// exits 0 with the figures of the loss (sim_controller_lost, sim_drive_reaction_s, ...).
+// Shared memory: the clocks and virtual buses are created fresh at start and unlinked at every
+// exit that runs the process's code (clean end, SIGTERM, SIGINT, an error).
 #include <time.h>
 
 #include <atomic>
@@ -17,9 +22,12 @@
 #include <cstdlib>
 #include <memory>
 #include <string>
-#include <thread>
+#include <vector>
 
+#include "apps/checks/startup_checks.hpp"
 #include "board/board.hpp"
+#include "common/board_path.hpp"
+#include "common/command_line.hpp"
 #include "control/model/model_builder.hpp"
 #include "control/surface/surface_model.hpp"
 #include "drivers/can/shared_clock.hpp"
@@ -37,7 +45,7 @@ extern "C" void onSignal(int) {
 }
 
 struct Options {
-  std::string board = "boards/sim";
+  std::string board;        // default: ius::paths::defaultBoardDir() (never the current directory)
   double duration_s = 0.0;  // simulated; 0: until a signal
   bool realtime = false;
   std::string clock = "ius-sim";
@@ -46,60 +54,74 @@ struct Options {
   bool publish_mesh = true;
   std::string start = "crown";
   double height_m = 0.005;
-  double wait_s = 20.0;  // wall time to wait for the controller's next cycle
+  double wait_s = 20.0;               // wall time to wait for the controller's first cycle
+  double controller_timeout_s = 1.0;  // wall time without a controller cycle: it is gone
+  double after_loss_s = 3.0;          // simulated time to run on without the controller
+  int sync_loss_periods = 20;
+  int controller_heartbeat_node = 0;
+  int controller_heartbeat_ms = 0;
   int silence_node = -1;
   double silence_at_s = 0.0;
+  bool check = false;  // run the start-up checks, print them, exit
 };
 
-[[noreturn]] void usage(const char* program) {
-  std::fprintf(stderr,
-               "usage: %s [--board DIR] [--duration S] [--realtime] [--clock NAME] "
-               "[--bus-prefix P] [--mesh-shm NAME] [--no-mesh] [--start crown|posture] "
-               "[--height M] [--wait S] [--silence-node N --silence-at S]\n",
-               program);
-  std::exit(2);
-}
-
-Options parseOptions(int argc, char** argv) {
-  Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    const auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage(argv[0]);
-      return argv[++i];
-    };
-    if (arg == "--board")
-      o.board = value();
-    else if (arg == "--duration")
-      o.duration_s = std::atof(value().c_str());
-    else if (arg == "--realtime")
-      o.realtime = true;
-    else if (arg == "--clock")
-      o.clock = value();
-    else if (arg == "--bus-prefix")
-      o.bus_prefix = value();
-    else if (arg == "--mesh-shm")
-      o.mesh_shm = value();
-    else if (arg == "--no-mesh")
-      o.publish_mesh = false;
-    else if (arg == "--start")
-      o.start = value();
-    else if (arg == "--height")
-      o.height_m = std::atof(value().c_str());
-    else if (arg == "--wait")
-      o.wait_s = std::atof(value().c_str());
-    else if (arg == "--silence-node")
-      o.silence_node = std::atoi(value().c_str());
-    else if (arg == "--silence-at")
-      o.silence_at_s = std::atof(value().c_str());
-    else
-      usage(argv[0]);
-  }
-  if (o.start != "crown" && o.start != "posture") {
-    std::fprintf(stderr, "ius-sim: --start '%s' is not crown or posture\n", o.start.c_str());
-    std::exit(2);
-  }
-  return o;
+// nullopt: run with the options; else the exit code (help, bad arguments).
+std::optional<int> parseOptions(int argc, char** argv, Options& o) {
+  o.board = ius::paths::defaultBoardDir().string();
+  CLI::App app{
+      "ius-sim: the CAN bus simulator (plant, CiA 402 drive and F/T emulators on the "
+      "board's virtual buses, owner of the shared simulated clock)",
+      "ius-sim"};
+  app.add_option("--board", o.board, "board directory")->capture_default_str();
+  app.add_option("--duration", o.duration_s, "simulated seconds to run (0: until a signal)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_flag("--realtime", o.realtime, "no faster than the wall clock");
+  app.add_option("--clock", o.clock, "shared clock name (the controller's --sim-clock)")
+      ->capture_default_str();
+  app.add_option("--bus-prefix", o.bus_prefix, "prepended to each virtual bus name");
+  app.add_option("--mesh-shm", o.mesh_shm, "mesh channel (default /ius-<board>-mesh)");
+  app.add_flag_callback(
+      "--no-mesh", [&o] { o.publish_mesh = false; }, "do not publish the phantom mesh");
+  app.add_option("--start", o.start, "start posture")
+      ->check(CLI::IsMember({"crown", "posture"}))
+      ->capture_default_str();
+  app.add_option("--height", o.height_m, "probe height above the crown at start (m)")
+      ->capture_default_str();
+  app.add_option("--wait", o.wait_s, "wall seconds to wait for the controller's first cycle")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--controller-timeout", o.controller_timeout_s,
+                 "wall seconds without a controller cycle after which it is gone and the "
+                 "simulator runs on in real time without it")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--after-loss", o.after_loss_s,
+                 "simulated seconds to run on after the controller is gone")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--sync-loss-periods", o.sync_loss_periods,
+                 "control periods without SYNC after which an enabled drive faults")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  app.add_option("--controller-heartbeat-node", o.controller_heartbeat_node,
+                 "node id of the controller's heartbeat the drives consume (0x1016; 0: none)")
+      ->check(CLI::Range(0, 127))
+      ->capture_default_str();
+  app.add_option("--controller-heartbeat-ms", o.controller_heartbeat_ms,
+                 "consumer heartbeat time of the drives (ms)")
+      ->check(CLI::Range(0, 65535))
+      ->capture_default_str();
+  auto* silence_node = app.add_option("--silence-node", o.silence_node,
+                                      "node id of a drive that goes silent at --silence-at")
+                           ->check(CLI::Range(1, 127));
+  app.add_option("--silence-at", o.silence_at_s, "simulated time the node goes silent (s)")
+      ->check(CLI::NonNegativeNumber)
+      ->needs(silence_node);
+  app.add_flag("--check", o.check,
+               "run every start-up check (board, model, bus load), print each and exit: 0 if "
+               "none failed, else 1");
+  return ius::cli::parse(app, argc, argv);
 }
 
 std::int64_t wallNowNs() {
@@ -113,8 +135,48 @@ void sleepNs(std::int64_t ns) {
   nanosleep(&ts, nullptr);
 }
 
+// Removes this run's clocks and virtual buses when the run ends, however it ends (the
+// controller keeps its mappings; a later run creates fresh ones).
+class SharedMemoryCleanup {
+ public:
+  SharedMemoryCleanup(std::string clock, std::vector<std::string> buses)
+      : clock_(std::move(clock)), buses_(std::move(buses)) {
+    unlinkAll();  // nothing left over from an earlier (killed) run
+  }
+  ~SharedMemoryCleanup() { unlinkAll(); }
+  SharedMemoryCleanup(const SharedMemoryCleanup&) = delete;
+  SharedMemoryCleanup& operator=(const SharedMemoryCleanup&) = delete;
+
+ private:
+  void unlinkAll() const {
+    for (const std::string& bus : buses_) ius::can::VirtualBusPort::unlink(bus);
+    ius::can::SharedClock::unlink(clock_);
+    ius::can::SharedClock::unlink(clock_ + "_done");
+  }
+  std::string clock_;
+  std::vector<std::string> buses_;
+};
+
+// What the run saw of the controller's loss, for the figures.
+struct LossRecord {
+  bool lost = false;
+  std::int64_t last_cycle_ns = 0;  // the last cycle the controller finished
+  Eigen::Vector3d probe_at_loss = Eigen::Vector3d::Zero();
+  double force_at_loss_n = 0.0;
+  double force_max_after_n = 0.0;
+  double drift_max_m = 0.0;
+};
+
 int run(const Options& o) {
   using namespace ius;
+  // The same checks as --check, before anything is created: any FAIL refuses the start.
+  const std::vector<apps::StartupCheck> checks =
+      apps::runStartupChecks(o.board, apps::ProcessKind::kSim);
+  if (!apps::startupChecksPassed(checks)) {
+    std::fprintf(stderr, "ius-sim: a start-up check failed, not starting:\n");
+    apps::printStartupChecks(checks, stderr);
+    return 1;
+  }
   const board::Board board = board::loadBoard(o.board);
   const std::int64_t period_ns = static_cast<std::int64_t>(1e9 / board.control.rate_hz + 0.5);
   constexpr std::int64_t kStartNs = can::kNsPerS;  // time 0 would read as "never" in stamps
@@ -135,18 +197,20 @@ int run(const Options& o) {
   sim::BusSimOptions options;
   options.bus_prefix = o.bus_prefix;
   options.tissue = &tissue;
+  options.sync_loss_periods = o.sync_loss_periods;
+  options.controller_heartbeat_node = o.controller_heartbeat_node;
+  options.controller_heartbeat_ms = o.controller_heartbeat_ms;
   options.start_q = o.start == "crown" ? sim::postureAboveSurface(robot, *built.model, scene.crown,
                                                                   o.height_m, posture)
                                        : posture;
 
-  // Fresh buses and clocks: nothing left over from an earlier run.
+  std::vector<std::string> bus_names;
   for (const board::Bus& bus : board.buses) {
     if (bus.driver == board::BusDriver::kVirtual) {
-      can::VirtualBusPort::unlink(sim::virtualBusName(bus, o.bus_prefix));
+      bus_names.push_back(sim::virtualBusName(bus, o.bus_prefix));
     }
   }
-  can::SharedClock::unlink(o.clock);
-  can::SharedClock::unlink(o.clock + "_done");
+  const SharedMemoryCleanup cleanup(o.clock, bus_names);
   can::SharedClock done(o.clock + "_done", -1);
   can::SharedClock clock(o.clock, kStartNs);
   sim::BusSimulator simulator(
@@ -167,28 +231,51 @@ int run(const Options& o) {
   std::fprintf(stdout, "ready\n");
   std::fflush(stdout);
 
+  const auto seconds = [&](std::int64_t t) { return static_cast<double>(t - kStartNs) * 1e-9; };
   const std::int64_t wall_start = wallNowNs();
+  // The wall clock is followed from this anchor (sim time, wall time): the start with
+  // --realtime, the controller's loss without it.
+  std::int64_t anchor_sim_ns = kStartNs, anchor_wall_ns = wall_start;
   std::int64_t cycles = 0;
   bool silenced = false;
   int status = 0;
+  LossRecord loss;
   while (!g_stop.load()) {
     const std::int64_t t = clock.nowNs();
-    if (o.duration_s > 0 && static_cast<double>(t - kStartNs) * 1e-9 >= o.duration_s) break;
+    if (o.duration_s > 0 && seconds(t) >= o.duration_s) break;
+    if (loss.lost && t - loss.last_cycle_ns >= static_cast<std::int64_t>(o.after_loss_s * 1e9)) {
+      break;
+    }
     // Lockstep: the controller must have finished its cycle at this boundary.
     const std::int64_t wait_start = wallNowNs();
-    while (done.nowNs() < t && !g_stop.load()) {
-      if (static_cast<double>(wallNowNs() - wait_start) * 1e-9 > o.wait_s) {
+    while (!loss.lost && done.nowNs() < t && !g_stop.load()) {
+      const bool started = done.nowNs() >= 0;
+      const double waited_s = static_cast<double>(wallNowNs() - wait_start) * 1e-9;
+      if (!started && waited_s > o.wait_s) {
         std::fprintf(stderr, "ius-sim: no controller cycle at t=%.3f s within %.1f s wall\n",
-                     static_cast<double>(t - kStartNs) * 1e-9, o.wait_s);
+                     seconds(t), o.wait_s);
         g_stop.store(true);
         status = 1;
         break;
       }
-      sleepNs(10000);
+      if (started && waited_s > o.controller_timeout_s) {
+        loss.lost = true;
+        loss.last_cycle_ns = done.nowNs();
+        const sim::PlantState& s = simulator.plant().state();
+        loss.probe_at_loss = s.probe_tcp.translation();
+        loss.force_at_loss_n = s.contact.force.norm();
+        anchor_sim_ns = t;
+        anchor_wall_ns = wallNowNs();
+        std::fprintf(stderr,
+                     "ius-sim: the controller finished no cycle for %.1f s of wall time (last at "
+                     "t=%.3f s): running on in real time without it for %.1f s\n",
+                     o.controller_timeout_s, seconds(loss.last_cycle_ns), o.after_loss_s);
+        break;
+      }
+      sleepNs(waited_s < 1e-3 ? 10'000 : 100'000);
     }
     if (g_stop.load()) break;
-    if (o.silence_node >= 0 && !silenced &&
-        static_cast<double>(t - kStartNs) * 1e-9 >= o.silence_at_s) {
+    if (o.silence_node >= 0 && !silenced && seconds(t) >= o.silence_at_s) {
       for (int i = 0; i < simulator.driveCount(); ++i) {
         if (board.drives[i].node_id == o.silence_node) simulator.drive(i).setSilent(true);
       }
@@ -196,8 +283,14 @@ int run(const Options& o) {
     }
     simulator.advance(period_ns);
     ++cycles;
-    if (o.realtime) {
-      const std::int64_t due = wall_start + (clock.nowNs() - kStartNs);
+    if (loss.lost) {
+      const sim::PlantState& s = simulator.plant().state();
+      loss.force_max_after_n = std::max(loss.force_max_after_n, s.contact.force.norm());
+      loss.drift_max_m =
+          std::max(loss.drift_max_m, (s.probe_tcp.translation() - loss.probe_at_loss).norm());
+    }
+    if (o.realtime || loss.lost) {
+      const std::int64_t due = anchor_wall_ns + (clock.nowNs() - anchor_sim_ns);
       const std::int64_t ahead = due - wallNowNs();
       if (ahead > 0) sleepNs(ahead);
     }
@@ -209,6 +302,35 @@ int run(const Options& o) {
               wall_s);
   std::printf("sim_contact_force_n %.4f N\nsim_brakes %d\n", s.contact.force.norm(),
               simulator.plant().brakesEngaged() ? 1 : 0);
+  std::printf("sim_controller_lost %d\n", loss.lost ? 1 : 0);
+  if (loss.lost) {
+    std::printf("sim_controller_lost_at_s %.4f s\n", seconds(loss.last_cycle_ns));
+    const std::int64_t braked = simulator.brakesEngagedAtNs();
+    if (braked >= 0 && simulator.plant().brakesEngaged()) {
+      std::printf(
+          "sim_drive_reaction_s %.4f s\n",
+          static_cast<double>(std::max<std::int64_t>(0, braked - loss.last_cycle_ns)) * 1e-9);
+    }
+    int faulted = 0;
+    for (int i = 0; i < simulator.driveCount(); ++i) {
+      const auto& drive = simulator.drive(i);
+      if (drive.commLoss() != emulators::CommLoss::kNone) ++faulted;
+    }
+    std::printf("sim_drives_lost_master %d count\n", faulted);
+    for (int i = 0; i < simulator.driveCount(); ++i) {
+      const auto& drive = simulator.drive(i);
+      if (drive.commLoss() == emulators::CommLoss::kNone) continue;
+      std::printf("sim_drive_loss node %d cause %s detected_s %.4f emcy 0x%04X\n",
+                  board.drives[i].node_id,
+                  drive.commLoss() == emulators::CommLoss::kSync ? "sync" : "heartbeat",
+                  seconds(drive.commLossAtNs()), drive.lastEmcyCode());
+    }
+    std::printf("sim_contact_force_at_loss_n %.4f N\n", loss.force_at_loss_n);
+    std::printf("sim_contact_force_max_after_loss_n %.4f N\n", loss.force_max_after_n);
+    std::printf("sim_probe_drift_after_loss_m %.6f m\n",
+                (s.probe_tcp.translation() - loss.probe_at_loss).norm());
+    std::printf("sim_probe_drift_max_after_loss_m %.6f m\n", loss.drift_max_m);
+  }
   std::printf("sim_q");
   for (int i = 0; i < 7; ++i) std::printf(" %.5f", s.q_true[i]);
   std::printf("\nsim_q_start");
@@ -221,7 +343,17 @@ int run(const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const Options options = parseOptions(argc, argv);
+  Options options;
+  if (const auto exit = parseOptions(argc, argv, options)) return *exit;
+  if (options.check) {
+    try {
+      return ius::apps::printStartupChecks(
+          ius::apps::runStartupChecks(options.board, ius::apps::ProcessKind::kSim), stdout);
+    } catch (const std::exception& error) {
+      std::fprintf(stderr, "ius-sim: --check: %s\n", error.what());
+      return 1;
+    }
+  }
   struct sigaction action {};
   action.sa_handler = onSignal;
   sigaction(SIGINT, &action, nullptr);

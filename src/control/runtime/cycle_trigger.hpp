@@ -20,13 +20,19 @@ std::int64_t monotonicNowNs() noexcept;
 class CycleTrigger {
  public:
   virtual ~CycleTrigger() = default;
-  // RT. Blocks until the next cycle; false when stopped (the loop then exits).
+  // RT. Blocks until the next cycle; false when stopped or lost (the loop then exits).
   virtual bool waitForCycle(CycleTick& tick) noexcept = 0;
   // RT. The cycle's work is done (its command was sent): lockstep clocks may advance.
   virtual void cycleDone(const CycleTick& /*tick*/) noexcept {}
   // Any thread. Makes waitForCycle() return false soon (within a period).
   virtual void requestStop() noexcept = 0;
   virtual std::int64_t periodNs() const noexcept = 0;
+  // Any thread. True once the cycle source itself is gone (e.g. the simulator's clock stopped
+  // for longer than the trigger's bound): waitForCycle() then returns false for good, and the
+  // process must report lostReason() and end with a failure, not wait for a signal.
+  virtual bool lost() const noexcept { return false; }
+  // Why the trigger was lost (a complete sentence naming the source); "" while not lost.
+  virtual const char* lostReason() const noexcept { return ""; }
 };
 
 // clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME) on start + n * period. After a late wake-up

@@ -184,6 +184,10 @@ VirtualBusPort::~VirtualBusPort() {
   munmap(segment_, sizeof(VirtualBusSegment));
 }
 
+std::string VirtualBusPort::shmObjectName(const std::string& bus_name) {
+  return shmName(bus_name);
+}
+
 void VirtualBusPort::unlink(const std::string& bus_name) {
   shm_unlink(shmName(bus_name).c_str());
 }

@@ -59,6 +59,9 @@ class VirtualBusPort final : public Port {
 
   // Removes the named segment (tests and ius-sim shutdown). Attached ports keep their mapping.
   static void unlink(const std::string& bus_name);
+  // The shared-memory object name of the bus `bus_name` (as /dev/shm lists it, with a leading
+  // '/'), for checks that it was removed.
+  static std::string shmObjectName(const std::string& bus_name);
 
  private:
   void arbitrate(std::int64_t now);

@@ -8,6 +8,12 @@ namespace ius::emulators {
 
 using namespace ius::canopen;
 
+namespace {
+constexpr std::uint16_t kConsumerHeartbeat = 0x1016;  // CiA 301; sub 1: node << 16 | time ms
+constexpr std::uint8_t kGenericError = 0x01;          // error register 0x1001 bits
+constexpr std::uint8_t kCommunicationError = 0x10;
+}  // namespace
+
 Cia402DriveEmulator::Cia402DriveEmulator(can::Port& port, const DriveEmulatorConfig& config)
     : port_(port), config_(config) {
   reset(false);
@@ -31,6 +37,10 @@ void Cia402DriveEmulator::reset(bool communication_only) {
   add(kDeviceType, 0, 4, kRo, false, 0x00020192);  // CiA 402 servo drive
   add(kErrorRegister, 0, 1, kRo, false, 0);
   add(kProducerHeartbeat, 0, 2, kRw, false, 0);
+  add(kConsumerHeartbeat, 0, 1, kRo, false, 1);
+  add(kConsumerHeartbeat, 1, 4, kRw, false,
+      (static_cast<std::uint32_t>(config_.consumer_heartbeat_node) << 16) |
+          config_.consumer_heartbeat_ms);
   add(kRpdoComm, 0, 1, kRo, false, 2);
   add(kRpdoComm, 1, 4, kRw, false, kRpdoBase[0] + config_.node_id + kPdoDisabledBit);
   add(kRpdoComm, 2, 1, kRw, false, 0xFF);
@@ -62,6 +72,7 @@ void Cia402DriveEmulator::reset(bool communication_only) {
   nmt_ = NmtState::kBootUp;
   boot_pending_ = true;
   rpdo_pending_ = false;
+  consumer_armed_ = false;  // consumption restarts with the next heartbeat seen
 }
 
 Cia402DriveEmulator::Entry* Cia402DriveEmulator::find(std::uint16_t index, std::uint8_t sub) {
@@ -121,13 +132,71 @@ std::int16_t Cia402DriveEmulator::appliedTorquePermille() const {
 }
 
 void Cia402DriveEmulator::raiseFault(std::uint16_t code) {
+  raiseFault(code, kGenericError, 0);
+}
+
+void Cia402DriveEmulator::raiseFault(std::uint16_t code, std::uint8_t error_register,
+                                     std::uint8_t cause) {
+  // The fault reaction: torque off and brake engaged now (appliedTorquePermille() and
+  // brakeEngaged() follow the state), Fault once the reaction time has passed.
   state_ = DriveState::kFaultReactionActive;
   fault_reaction_ = true;
-  set(kErrorRegister, 0, 0x01);
+  fault_reaction_end_ns_ = now_ns_ + config_.fault_reaction_ns;
+  set(kErrorRegister, 0, error_register);
   syncStatusword();
-  std::uint8_t emcy[8] = {0, 0, 0x01, 0, 0, 0, 0, 0};
+  std::uint8_t emcy[8] = {0, 0, error_register, cause, 0, 0, 0, 0};
   can::putU16(emcy, code);
   send(can::makeFrame(kEmcyBase + config_.node_id, emcy));
+  last_emcy_code_ = code;
+  ++emcys_;
+}
+
+void Cia402DriveEmulator::onCommunicationLoss(CommLoss cause, std::int64_t now_ns) {
+  if (comm_loss_ == CommLoss::kNone) {
+    comm_loss_ = cause;
+    comm_loss_at_ns_ = now_ns;
+  }
+  const auto reg = static_cast<std::uint8_t>(kGenericError | kCommunicationError);
+  const bool powered =
+      state_ == DriveState::kOperationEnabled || state_ == DriveState::kQuickStopActive;
+  if (powered) {
+    raiseFault(kEmcyCommunicationLoss, reg, static_cast<std::uint8_t>(cause));
+    return;
+  }
+  // Torque already off: report, no state change.
+  std::uint8_t emcy[8] = {0, 0, reg, static_cast<std::uint8_t>(cause), 0, 0, 0, 0};
+  can::putU16(emcy, kEmcyCommunicationLoss);
+  send(can::makeFrame(kEmcyBase + config_.node_id, emcy));
+  last_emcy_code_ = kEmcyCommunicationLoss;
+  ++emcys_;
+}
+
+void Cia402DriveEmulator::applyControl(std::uint16_t controlword) {
+  const DriveState before = state_;
+  state_ = applyControlword(state_, controlword, controlword_);
+  controlword_ = controlword;
+  // The SYNC watchdog runs from the moment the torque comes on, not from the last SYNC before.
+  if (state_ == DriveState::kOperationEnabled && before != DriveState::kOperationEnabled) {
+    last_sync_ns_ = std::max(last_sync_ns_, now_ns_);
+  }
+}
+
+void Cia402DriveEmulator::watchMaster(std::int64_t now_ns) {
+  if (config_.sync_timeout_ns > 0 && state_ == DriveState::kOperationEnabled &&
+      now_ns - last_sync_ns_ > config_.sync_timeout_ns) {
+    onCommunicationLoss(CommLoss::kSync, now_ns);
+  }
+  const std::uint32_t consumer = get(kConsumerHeartbeat, 1);
+  const auto consumer_ms = static_cast<std::int64_t>(consumer & 0xFFFF);
+  if (consumer_armed_ && consumer_ms > 0 && now_ns - consumer_last_ns_ > consumer_ms * 1'000'000) {
+    consumer_armed_ = false;  // one event per loss; re-armed by the next heartbeat
+    onCommunicationLoss(CommLoss::kHeartbeat, now_ns);
+  }
+  if (fault_reaction_ && now_ns >= fault_reaction_end_ns_) {
+    fault_reaction_ = false;
+    state_ = DriveState::kFault;
+    syncStatusword();
+  }
 }
 
 void Cia402DriveEmulator::abortNextAccess(std::uint16_t index, std::uint8_t sub,
@@ -159,17 +228,18 @@ void Cia402DriveEmulator::poll(std::int64_t now_ns) {
       onSync();
     else if (id == kSdoRxBase + config_.node_id)
       onSdo(frame);
-    else if (nmt_ == NmtState::kOperational && id == (get(kRpdoComm, 1) & 0x7FF) &&
-             !(get(kRpdoComm, 1) & kPdoDisabledBit)) {
+    else if (id > kHeartbeatBase && id < kHeartbeatBase + 0x80 && frame.size() >= 1 &&
+             id - kHeartbeatBase == ((get(kConsumerHeartbeat, 1) >> 16) & 0x7F)) {
+      consumer_armed_ = true;
+      consumer_last_ns_ = now_ns;
+    } else if (nmt_ == NmtState::kOperational && id == (get(kRpdoComm, 1) & 0x7FF) &&
+               !(get(kRpdoComm, 1) & kPdoDisabledBit)) {
       std::memcpy(rpdo_data_.data(), frame.data(), frame.size());
       std::memset(rpdo_data_.data() + frame.size(), 0, rpdo_data_.size() - frame.size());
       rpdo_pending_ = true;
     }
   }
-  if (config_.sync_timeout_ns > 0 && state_ == DriveState::kOperationEnabled &&
-      now_ns - last_sync_ns_ > config_.sync_timeout_ns) {
-    raiseFault(0x8130);  // life guard / heartbeat error: the master is gone
-  }
+  watchMaster(now_ns);
   const std::uint32_t period_ms = get(kProducerHeartbeat, 0);
   if (period_ms > 0 && now_ns >= next_heartbeat_ns_) {
     const std::uint8_t hb[1] = {static_cast<std::uint8_t>(nmt_)};
@@ -276,8 +346,7 @@ void Cia402DriveEmulator::onSdo(const can::Frame& frame) {
   }
   e->value = value;
   if (index == kControlword) {
-    state_ = applyControlword(state_, static_cast<std::uint16_t>(value), controlword_);
-    controlword_ = static_cast<std::uint16_t>(value);
+    applyControl(static_cast<std::uint16_t>(value));
     syncStatusword();
   }
   send(sdoDownloadResponse(config_.node_id, index, sub));
@@ -288,7 +357,7 @@ void Cia402DriveEmulator::onSync() {
   last_sync_ns_ = now_ns_;
   if (nmt_ != NmtState::kOperational) return;
   if (fault_reaction_) {
-    // The fault reaction (torque off) completes by the next SYNC.
+    // The fault reaction (torque off, brake on) completes by the next SYNC at the latest.
     fault_reaction_ = false;
     state_ = DriveState::kFault;
   }
@@ -306,8 +375,7 @@ void Cia402DriveEmulator::onSync() {
       offset += bytes;
       const auto index = static_cast<std::uint16_t>(m >> 16);
       if (index == kControlword) {
-        state_ = applyControlword(state_, static_cast<std::uint16_t>(value), controlword_);
-        controlword_ = static_cast<std::uint16_t>(value);
+        applyControl(static_cast<std::uint16_t>(value));
         if (state_ == DriveState::kSwitchOnDisabled) set(kErrorRegister, 0, 0);
       }
       set(index, static_cast<std::uint8_t>(m >> 8), value);

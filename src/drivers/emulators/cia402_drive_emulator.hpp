@@ -5,6 +5,13 @@
 // (the master's configuration really decides what is sent), synchronous PDOs on SYNC, EMCY,
 // and the device-side CiA 402 state machine in CST mode. The plant is outside: it reads the
 // commanded torque and writes back position, velocity and torque.
+// Losing the master, as a real drive does: no SYNC for sync_timeout_ns while operation is
+// enabled, or no heartbeat from the consumed node (0x1016) within its time, is a communication
+// fault. The drive then removes the torque and engages the holding brake at once (the fault
+// reaction; brakeEngaged()), sends EMCY 0x8130 (CiA 301: life guard or heartbeat error; the
+// first manufacturer byte, EMCY byte 3, names the cause: 0x01 SYNC lost, 0x02 heartbeat lost)
+// and is in Fault fault_reaction_ns later, SYNC or not. Heartbeat consumption starts with the
+// first heartbeat seen from that node (CiA 301), so an unconfigured master cannot trip it.
 // Statically allocated; poll() is allocation-free.
 #include <array>
 #include <cstdint>
@@ -23,7 +30,17 @@ struct DriveEmulatorConfig {
   // While operation is enabled, no SYNC for this long is a communication fault (EMCY 0x8130):
   // the drive removes torque if the master dies. 0 disables the watchdog.
   std::int64_t sync_timeout_ns = 50'000'000;
+  // Consumer heartbeat time 0x1016:01 at start: the node whose heartbeat is watched and its
+  // time (ms). 0 / 0: not configured (the master may still write 0x1016:01 by SDO).
+  std::uint8_t consumer_heartbeat_node = 0;
+  std::uint16_t consumer_heartbeat_ms = 0;
+  // From the fault to the Fault state (torque off and brake engaged meanwhile).
+  std::int64_t fault_reaction_ns = 2'000'000;
 };
+
+// Why a drive lost its master (EMCY byte 3, the first manufacturer-specific byte).
+enum class CommLoss : std::uint8_t { kNone = 0, kSync = 0x01, kHeartbeat = 0x02 };
+inline constexpr std::uint16_t kEmcyCommunicationLoss = 0x8130;  // CiA 301
 
 class Cia402DriveEmulator {
  public:
@@ -42,6 +59,13 @@ class Cia402DriveEmulator {
   canopen::DriveState driveState() const { return state_; }
   canopen::NmtState nmtState() const { return nmt_; }
   std::uint16_t controlword() const { return controlword_; }
+  // The holding brake: released only while operation is enabled (the torque is on).
+  bool brakeEngaged() const { return state_ != canopen::DriveState::kOperationEnabled; }
+  // The first loss of the master this drive detected (cause, bus time), kNone / -1 if none.
+  CommLoss commLoss() const { return comm_loss_; }
+  std::int64_t commLossAtNs() const { return comm_loss_at_ns_; }
+  std::uint16_t lastEmcyCode() const { return last_emcy_code_; }
+  std::uint64_t emcysSent() const { return emcys_; }
 
   // Faults the simulator or a test can raise.
   void raiseFault(std::uint16_t emcy_error_code);  // fault reaction, then fault; EMCY sent
@@ -79,6 +103,10 @@ class Cia402DriveEmulator {
   void onSync();
   void sendTpdo(int pdo);
   void syncStatusword();
+  void raiseFault(std::uint16_t emcy_error_code, std::uint8_t error_register, std::uint8_t cause);
+  void onCommunicationLoss(CommLoss cause, std::int64_t now_ns);
+  void watchMaster(std::int64_t now_ns);
+  void applyControl(std::uint16_t controlword);
 
   can::Port& port_;
   DriveEmulatorConfig config_;
@@ -95,6 +123,13 @@ class Cia402DriveEmulator {
   bool rpdo_pending_ = false;
   bool silent_ = false;
   bool fault_reaction_ = false;
+  std::int64_t fault_reaction_end_ns_ = 0;
+  bool consumer_armed_ = false;  // a heartbeat of the consumed node was seen
+  std::int64_t consumer_last_ns_ = 0;
+  CommLoss comm_loss_ = CommLoss::kNone;
+  std::int64_t comm_loss_at_ns_ = -1;
+  std::uint16_t last_emcy_code_ = 0;
+  std::uint64_t emcys_ = 0;
   std::uint16_t abort_index_ = 0;
   std::uint8_t abort_sub_ = 0;
   std::uint32_t abort_code_ = 0;

@@ -34,6 +34,18 @@ BusSimulator::BusSimulator(const board::Board& board, const can::Clock& clock, S
     : board_(board), clock_(clock), set_time_(std::move(set_time)), options_(options) {
   if (!board.plant) throw std::runtime_error("ius-sim: board '" + board.name + "' has no plant");
   if (options.poll_period_ns <= 0) throw std::runtime_error("ius-sim: poll period must be > 0");
+  if (options.sync_loss_periods < 1) {
+    throw std::runtime_error("ius-sim: sync_loss_periods " +
+                             std::to_string(options.sync_loss_periods) + " is not >= 1");
+  }
+  if (options.controller_heartbeat_node < 0 || options.controller_heartbeat_node > 127 ||
+      options.controller_heartbeat_ms < 0 || options.controller_heartbeat_ms > 0xFFFF) {
+    throw std::runtime_error("ius-sim: controller heartbeat node " +
+                             std::to_string(options.controller_heartbeat_node) + " / time " +
+                             std::to_string(options.controller_heartbeat_ms) +
+                             " ms is outside 0..127 / 0..65535");
+  }
+  const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 / board.control.rate_hz));
   plant_ = std::make_unique<Plant>(board, options.plant);
   plant_->reset(options.start_q);
   plant_->setTissue(options.tissue);
@@ -48,6 +60,9 @@ BusSimulator::BusSimulator(const board::Board& board, const can::Clock& clock, S
     config.node_id = static_cast<std::uint8_t>(drive.node_id);
     config.rated_torque_mnm = static_cast<std::uint32_t>(std::llround(drive.rated_torque_mnm));
     config.fd = board.bus(drive.bus)->fd;
+    config.sync_timeout_ns = options.sync_loss_periods * period_ns;
+    config.consumer_heartbeat_node = static_cast<std::uint8_t>(options.controller_heartbeat_node);
+    config.consumer_heartbeat_ms = static_cast<std::uint16_t>(options.controller_heartbeat_ms);
     slot.emulator = std::make_unique<emulators::Cia402DriveEmulator>(*slot.port, config);
     slot.units = canopen::unitsOf(drive);
     drives_.push_back(std::move(slot));
@@ -71,7 +86,7 @@ BusSimulator::~BusSimulator() = default;
 
 bool BusSimulator::allEnabled() const {
   for (const auto& d : drives_) {
-    if (d.emulator->driveState() != canopen::DriveState::kOperationEnabled) return false;
+    if (d.emulator->brakeEngaged()) return false;
   }
   return true;
 }
@@ -100,8 +115,10 @@ void BusSimulator::stepPlant() {
   for (int i = 0; i < board::kArmDof; ++i) {
     tau[i] = drives_[i].units.torqueNm(drives_[i].emulator->appliedTorquePermille());
   }
-  // Torque off on any drive (start-up, stop, fault): the brakes hold the arm.
-  plant_->setBrakes(!allEnabled());
+  // Torque off on any drive (start-up, stop, fault, lost master): the brakes hold the arm.
+  const bool brakes = !allEnabled();
+  if (brakes && !plant_->brakesEngaged()) brakes_engaged_at_ns_ = clock_.nowNs();
+  plant_->setBrakes(brakes);
   plant_->setTorque(tau);
   plant_->step(plant_->timestep());
   publishFeedback();

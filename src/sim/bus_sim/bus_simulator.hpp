@@ -5,7 +5,10 @@
 // (the bus needs a poll every 25-50 us), and steps the plant at its timestep: the joints get
 // the torque the drives apply, the drives report the plant's joints in counts (board units:
 // gear ratio, encoder counts, rated torque, direction) and the F/T emulator its wrench.
-// While any drive is not in Operation Enabled the joints are held by their brakes.
+// While any drive is not in Operation Enabled its holding brake is engaged, and the plant's
+// brakes hold all joints. Each drive watches its master as a real one does (SYNC within
+// sync_loss_periods control periods, the controller's heartbeat if configured) and on a loss
+// removes its torque and engages its brake by itself (Cia402DriveEmulator).
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -29,6 +32,13 @@ struct BusSimOptions {
   PlantOptions plant;
   JointVector start_q = JointVector::Zero();
   TissueSurface* tissue = nullptr;  // not owned
+  // A drive with operation enabled that sees no SYNC for this many control periods faults
+  // (torque off, brake, EMCY). 20: as libfranka stops after 20 lost packets.
+  int sync_loss_periods = 20;
+  // Heartbeat consumer of every drive (0x1016:01): the controller's node id and time (ms);
+  // 0: not configured.
+  int controller_heartbeat_node = 0;
+  int controller_heartbeat_ms = 0;
 };
 
 // Names a virtual bus of the board: prefix + interface.
@@ -52,6 +62,9 @@ class BusSimulator {
   emulators::Cia402DriveEmulator& drive(int i) { return *drives_[i].emulator; }
   emulators::AtiFtEmulator* ft() { return ft_.get(); }
   bool allEnabled() const;
+  // Simulated time at which the plant's brakes last went from released to engaged; -1 if they
+  // have not been released and engaged again since the start.
+  std::int64_t brakesEngagedAtNs() const { return brakes_engaged_at_ns_; }
   std::int64_t nowNs() const { return clock_.nowNs(); }
 
  private:
@@ -74,6 +87,7 @@ class BusSimulator {
   std::unique_ptr<emulators::AtiFtEmulator> ft_;
   std::int64_t plant_step_ns_ = 0;
   std::int64_t next_plant_step_ns_ = 0;
+  std::int64_t brakes_engaged_at_ns_ = -1;
 };
 
 }  // namespace ius::sim
