@@ -10,14 +10,16 @@ function(ius_add_library name)
 endfunction()
 
 # ius_add_test(<name> SOURCES ... LIBS ... [LABELS ...])
-# A Catch2 v2 test executable; each TEST_CASE becomes one ctest test.
+# A Catch2 v2 test executable; each TEST_CASE becomes one ctest test. `--warn NoTests` makes an
+# entry whose name matches no test case fail (exit 2) instead of passing with nothing run, e.g.
+# a name that discovery split at a ';' (tools/ci/check_catch_entries.cmake checks both).
 function(ius_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ius_test_support ${ARG_LIBS})
   target_compile_definitions(${name} PRIVATE IUS_BOARDS_DIR="${IUS_BOARDS_DIR}"
                                              IUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  catch_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}")
+  catch_discover_tests(${name} EXTRA_ARGS --warn NoTests PROPERTIES LABELS "${ARG_LABELS}")
 endfunction()
 
 # Sources of the RT control step (FK, dynamics, surface query, law, safety monitor): -O3 in

@@ -33,7 +33,7 @@ TEST_CASE("YUYV decodes with BT.601 limited-range coefficients") {
                       Catch::Contains("expected"));
 }
 
-TEST_CASE("Z16 is little-endian depth; MJPG decodes a JPEG") {
+TEST_CASE("Z16 is little-endian depth, MJPG decodes a JPEG") {
   const std::uint8_t z16[4] = {0x34, 0x12, 0xff, 0x00};
   const cv::Mat d = camera::z16ToDepth(z16, 4, 2, 1);
   REQUIRE(d.at<std::uint16_t>(0, 0) == 0x1234);

@@ -123,7 +123,7 @@ TEST_CASE("the approach never moves sideways below the start height") {
   CHECK((out.position - Vector4(0.03, 0.0, 0.02, 0.0)).norm() < 1e-12);
 }
 
-TEST_CASE("a full buffer refuses the whole push with a reason; bad waypoints are refused") {
+TEST_CASE("a full buffer refuses the whole push with a reason, bad waypoints are refused") {
   SetpointGenerator generator(SetpointLimits{});
   generator.reset(Vector4::Zero());
   std::size_t accepted = 0;

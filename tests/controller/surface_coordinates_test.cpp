@@ -81,7 +81,7 @@ TEST_CASE("J_rho matches central finite differences of rho(q) on a sphere") {
   checkJacobianAgainstFiniteDifferences(sphere, 2);
 }
 
-TEST_CASE("surfaceRate is J_rho qdot; without the exact J the decoupled one is unchanged") {
+TEST_CASE("surfaceRate is J_rho qdot, without the exact J the decoupled one is unchanged") {
   testing::AnalyticSphere sphere;
   sphere.centre = Eigen::Vector3d(0.35, 0.05, 0.15);
   sphere.radius = 0.12;

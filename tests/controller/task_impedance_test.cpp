@@ -80,7 +80,7 @@ TEST_CASE("warm-started from the last cycle, a few Jacobi sweeps reach the same 
   CHECK(warm > 1900);  // the full solver is the exception
 }
 
-TEST_CASE("task impedance: near rank loss Lambda and D stay bounded; no allocation") {
+TEST_CASE("task impedance: near rank loss Lambda and D stay bounded, no allocation") {
   std::mt19937 rng(2);
   Problem p = randomProblem(rng);
   p.jacobian.row(5) = p.jacobian.row(4);  // two task directions the arm cannot tell apart

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -85,15 +86,31 @@ TEST_CASE("ring logger: with a slow consumer every record is written or counted 
   CHECK(totals.dropped > 0);  // formatting text cannot keep up with a burst of 1000 pushes
   CHECK(totals.dropped == refused);
   CHECK(totals.written == totals.logged);
-  const auto written = lines(path);
-  REQUIRE(written.size() == totals.written + 2);  // header and trailer
-  CHECK(written.front().rfind("# time_ns", 0) == 0);
-  CHECK(written.back() == "# dropped " + std::to_string(totals.dropped) + " of " +
-                              std::to_string(kRecords) + " records (ring capacity 128)");
+  // Comment lines: the run header, "# dropped ... here" notes, the trailer; the rest records.
+  std::vector<std::string> written;
+  std::vector<std::string> comments;
+  for (auto& line : lines(path)) (line.rfind("#", 0) == 0 ? comments : written).push_back(line);
+  REQUIRE(written.size() == totals.written);
+  REQUIRE(comments.size() >= 4);
+  CHECK(comments[0].rfind("# run ", 0) == 0);
+  CHECK(comments[1].rfind("# time_ns", 0) == 0);
+  CHECK(comments.back() == "# dropped " + std::to_string(totals.dropped) + " of " +
+                               std::to_string(kRecords) + " records (ring capacity 128)");
+  // Each gap is noted where it is, and the notes add up to the total.
+  std::uint64_t noted = 0;
+  for (const auto& comment : comments) {
+    unsigned long long here = 0, in_all = 0;
+    if (std::sscanf(comment.c_str(), "# dropped %llu records here (ring full), %llu in all", &here,
+                    &in_all) == 2) {
+      noted += here;
+      CHECK(in_all == noted);
+    }
+  }
+  CHECK(noted == totals.dropped);
   // Written records are intact and in increasing cycle order (drops leave gaps, not swaps).
   long long previous = -1;
   std::uint64_t bad = 0;
-  for (std::size_t i = 1; i + 1 < written.size(); ++i) {
+  for (std::size_t i = 0; i < written.size(); ++i) {
     std::istringstream fields(written[i]);
     long long time_ns, cycle;
     unsigned kind;
@@ -122,4 +139,146 @@ TEST_CASE("ring logger: an unwritable path is refused naming it", "[runtime][log
   RingLogger logger(16);
   CHECK_THROWS_WITH(logger.start("/nonexistent-dir/x.log"),
                     Catch::Contains("/nonexistent-dir/x.log"));
+}
+
+namespace {
+
+// A fresh directory per test: rotation touches <log>.1 .. <log>.K beside the log.
+std::filesystem::path freshDir(const char* what) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("ius-test-" + std::string(what) + "-" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+std::vector<std::uint64_t> cyclesIn(const std::filesystem::path& path) {
+  std::vector<std::uint64_t> cycles;
+  for (const auto& line : lines(path)) {
+    if (line.rfind("#", 0) == 0) continue;
+    std::istringstream fields(line);
+    long long time_ns;
+    std::uint64_t cycle;
+    fields >> time_ns >> cycle;
+    cycles.push_back(cycle);
+  }
+  return cycles;
+}
+
+std::size_t countLinesStartingWith(const std::filesystem::path& path, const std::string& prefix) {
+  std::size_t count = 0;
+  for (const auto& line : lines(path)) count += line.rfind(prefix, 0) == 0;
+  return count;
+}
+
+}  // namespace
+
+TEST_CASE("ring logger: a restart appends to the log and marks the new run", "[runtime][logger]") {
+  const auto dir = freshDir("logger-restart");
+  const auto path = dir / "control-rt.log";
+  for (int run = 0; run < 2; ++run) {
+    RingLogger logger(256);
+    ius::runtime::LogFileOptions options;
+    options.run_id = "run" + std::to_string(run);
+    options.poll_interval_ms = 1;
+    logger.start(path, options);
+    CHECK(logger.runId() == options.run_id);
+    for (std::uint64_t i = 0; i < 10; ++i) logger.log(recordFor(100 * run + i));
+    const auto totals = logger.stop();
+    CHECK(totals.written == 10);
+  }
+  // Both runs are in the file, in order: the second start did not truncate the first.
+  const auto cycles = cyclesIn(path);
+  REQUIRE(cycles.size() == 20);
+  CHECK(cycles.front() == 0);
+  CHECK(cycles[9] == 9);
+  CHECK(cycles[10] == 100);
+  CHECK(cycles.back() == 109);
+  CHECK(countLinesStartingWith(path, "# run run0 started") == 1);
+  CHECK(countLinesStartingWith(path, "# run run1 started") == 1);
+  CHECK(countLinesStartingWith(path, "# run run0 ended") == 1);
+  CHECK(countLinesStartingWith(path, "# run run1 ended") == 1);
+  CHECK_FALSE(std::filesystem::exists(ius::runtime::rotatedLogPath(path, 1)));
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("ring logger: rotates by size and keeps the last K files", "[runtime][logger]") {
+  const auto dir = freshDir("logger-rotate");
+  const auto path = dir / "control-rt.log";
+  constexpr std::uint64_t kMaxBytes = ius::runtime::kMinLogFileBytes;
+  constexpr int kKeep = 2;
+  constexpr std::uint64_t kRecords = 2000;  // ~25 B each: about 12 files' worth
+  RingLogger logger(4096);
+  ius::runtime::LogFileOptions options;
+  options.max_file_bytes = kMaxBytes;
+  options.keep_files = kKeep;
+  options.run_id = "rotation-test";
+  options.poll_interval_ms = 1;
+  logger.start(path, options);
+  for (std::uint64_t i = 0; i < kRecords; ++i) REQUIRE(logger.log(recordFor(i)));
+  const auto totals = logger.stop();
+  CHECK(totals.written == kRecords);
+  CHECK(totals.dropped == 0);
+  CHECK(totals.rotations >= 8);
+
+  // The current file and exactly K rotated ones, none above the limit, each with a header.
+  const auto newest = ius::runtime::rotatedLogPath(path, 1);
+  const auto oldest = ius::runtime::rotatedLogPath(path, kKeep);
+  REQUIRE(std::filesystem::exists(newest));
+  REQUIRE(std::filesystem::exists(oldest));
+  CHECK_FALSE(std::filesystem::exists(ius::runtime::rotatedLogPath(path, kKeep + 1)));
+  for (const auto& file : {path, newest, oldest}) {
+    CHECK(std::filesystem::file_size(file) <= kMaxBytes);
+    CHECK(lines(file).front().rfind("# run rotation-test ", 0) == 0);
+  }
+  // Oldest to newest, the kept files hold the last records without a gap, ending with the last.
+  std::vector<std::uint64_t> cycles;
+  for (const auto& file : {oldest, newest, path}) {
+    const auto part = cyclesIn(file);
+    cycles.insert(cycles.end(), part.begin(), part.end());
+  }
+  REQUIRE(!cycles.empty());
+  CHECK(cycles.back() == kRecords - 1);
+  std::uint64_t gaps = 0;
+  for (std::size_t i = 1; i < cycles.size(); ++i) gaps += cycles[i] != cycles[i - 1] + 1;
+  CHECK(gaps == 0);
+  CHECK(cycles.front() > 0);  // the first files were rotated away
+  CHECK(countLinesStartingWith(path, "# dropped 0 of 2000 records") == 1);
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("ring logger: a log already at the limit is rotated before the new run",
+          "[runtime][logger]") {
+  const auto dir = freshDir("logger-full-start");
+  const auto path = dir / "control-rt.log";
+  {
+    std::ofstream previous(path);
+    previous << "# run previous started\n" << std::string(5000, 'x') << "\n";
+  }
+  RingLogger logger(64);
+  ius::runtime::LogFileOptions options;
+  options.max_file_bytes = ius::runtime::kMinLogFileBytes;
+  options.keep_files = 3;
+  options.run_id = "next";
+  logger.start(path, options);
+  logger.log(recordFor(1));
+  logger.stop();
+  // The previous run's evidence is kept whole in <log>.1; the new run starts a fresh file.
+  CHECK(countLinesStartingWith(ius::runtime::rotatedLogPath(path, 1), "# run previous") == 1);
+  CHECK(lines(path).front().rfind("# run next started", 0) == 0);
+  CHECK(cyclesIn(path) == std::vector<std::uint64_t>{1});
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("ring logger: bad file options are refused naming the option and value",
+          "[runtime][logger]") {
+  const auto dir = freshDir("logger-options");
+  RingLogger logger(16);
+  ius::runtime::LogFileOptions options;
+  options.max_file_bytes = 100;
+  CHECK_THROWS_WITH(logger.start(dir / "x.log", options), Catch::Contains("max_file_bytes = 100"));
+  options.max_file_bytes = 0;
+  options.keep_files = -1;
+  CHECK_THROWS_WITH(logger.start(dir / "x.log", options), Catch::Contains("keep_files = -1"));
+  std::filesystem::remove_all(dir);
 }

@@ -60,7 +60,7 @@ TEST_CASE("rtbox board: the systemd unit pins ius-control to the board's RT CPU"
   CHECK(std::stoi(unitValue("ius-control.service", "LimitRTPRIO")) >= board.control.rt_priority);
   CHECK(unitValue("ius-control.service", "LimitMEMLOCK") == "infinity");
   CHECK_THAT(unitValue("ius-control.service", "ExecStart"),
-             Catch::Contains("--board /usr/share/ius/boards/rtbox"));
+             Catch::Contains("--board /etc/ius/boards/rtbox"));  // conffiles (item 22)
   // The perception unit stays off the RT CPU.
   std::string perception = unitValue("ius-perception.service", "CPUAffinity");
   const auto perception_cpus = ius::runtime::parseCpuList(perception);

@@ -56,7 +56,7 @@ double maxNormalTurnRate(const surface::SurfaceModel& model, const Vector3d& cen
 }  // namespace
 
 TEST_CASE(
-    "orientation field: sigma 0 keeps the angle-weighted normals; a negative one is refused") {
+    "orientation field: sigma 0 keeps the angle-weighted normals, a negative one is refused") {
   const auto mesh = geometry::makeSphereCap({0.08, 0.9, 16});
   const auto model = build(mesh, 0.0, Vector3d(0, 0, 0.08));
   REQUIRE(model->orientation_normals.size() == model->vertex_normals.size());
@@ -102,7 +102,7 @@ TEST_CASE("orientation field: measurement noise on a plane is averaged out") {
   CHECK(smooth_error < 0.1 * raw_error);
 }
 
-TEST_CASE("orientation field: on the dome it turns slower over the folds; d is untouched") {
+TEST_CASE("orientation field: on the dome it turns slower over the folds, d is untouched") {
   geometry::BrainDomeParams params;
   params.rings = 60;
   const geometry::BrainDome dome(params);

@@ -1,26 +1,24 @@
 // ius-bench: runs every registered benchmark against one board and prints `name value unit`.
 //   ius-bench [--board DIR] [--only SUBSTRING]
+// --board defaults to $IUS_BOARD, else the build tree's boards/sim or, installed,
+// /etc/ius/boards/sim (common/board_path.hpp). --help exits 0, a bad argument 2.
 #include <cstdio>
-#include <cstring>
 #include <exception>
 #include <string>
 
 #include "bench/bench_list.hpp"
 #include "board/board.hpp"
+#include "common/board_path.hpp"
+#include "common/command_line.hpp"
 
 int main(int argc, char** argv) {
-  std::string board_dir = "boards/sim";
+  std::string board_dir = ius::paths::defaultBoardDir().string();
   std::string only;
-  for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--board") == 0 && i + 1 < argc) {
-      board_dir = argv[++i];
-    } else if (std::strcmp(argv[i], "--only") == 0 && i + 1 < argc) {
-      only = argv[++i];
-    } else {
-      std::fprintf(stderr, "usage: %s [--board DIR] [--only SUBSTRING]\n", argv[0]);
-      return 2;
-    }
-  }
+  CLI::App app{"ius-bench: runs the benchmarks against one board, printing `name value unit`"};
+  app.add_option("--board", board_dir, "board directory ($IUS_BOARD overrides the default)")
+      ->capture_default_str();
+  app.add_option("--only", only, "run only the benchmarks whose name contains this");
+  if (const auto exit = ius::cli::parse(app, argc, argv)) return *exit;
   try {
     const ius::board::Board board = ius::board::loadBoard(board_dir);
     const ius::bench::Context context{board};

@@ -5,18 +5,24 @@
 // brain-like dome. It prints the figures the control-core issue asks for.
 // Then the same system as deployed: ius-sim and ius-control as separate processes over the
 // virtual CAN buses, lockstep on the simulated clock; hold, then contact on the dome.
-//   ius-demo [--board DIR] [--bin-dir DIR]   (--bin-dir: where ius-sim and ius-control are;
-//                                             default: where this build put them)
+//   ius-demo [--board DIR] [--bin-dir DIR] [--depth-mm MM]
+// --bin-dir: where ius-sim and ius-control are (default: this build's, or installed, the ones
+// beside ius-demo); --board: $IUS_BOARD, else the build tree's boards/sim or /etc/ius/boards/sim.
+// Exit status: 0 only when every bound of the verdict holds (each failed bound is printed with
+// its figure), 1 when one fails or a process fails, 2 for bad arguments.
 #include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <exception>
 #include <filesystem>
 #include <string>
+#include <vector>
 
+#include "board/board.hpp"
+#include "common/board_path.hpp"
+#include "common/command_line.hpp"
 #include "orchestrator/hold_contact_run.hpp"
 #include "sim/procedure/closed_loop_rig.hpp"
 
@@ -25,6 +31,31 @@ namespace {
 using ius::procedure::ClosedLoopRig;
 using ius::procedure::Phantom;
 using ius::procedure::RigOptions;
+
+// A hold force below this is the probe barely touching (0.039 N on the dome at 1 mm), not an
+// ultrasound contact: the bound that makes "in contact" mean something.
+constexpr double kMinHoldForceN = 0.2;
+
+// Each bound of the verdict that failed, as "<what>: <figure> <relation> <bound>".
+class Verdict {
+ public:
+  void require(bool holds, const std::string& what, double figure, const char* relation,
+               double bound, const char* unit, const char* bound_note = "") {
+    if (holds) return;
+    char line[256];
+    std::snprintf(line, sizeof(line), "%s: %.4g %s %s %.4g %s%s", what.c_str(), figure, unit,
+                  relation, bound, unit, bound_note);
+    failed_.emplace_back(line);
+  }
+  bool ok() const { return failed_.empty(); }
+  void print(const char* part) const {
+    std::printf("%s %s\n", part, ok() ? "within the bounds" : "OUT of bounds:");
+    for (const auto& line : failed_) std::printf("  FAILED %s\n", line.c_str());
+  }
+
+ private:
+  std::vector<std::string> failed_;
+};
 
 struct Figures {
   double hold_force_n = 0.0;
@@ -44,14 +75,14 @@ void runUntilIdle(ClosedLoopRig& rig, double settle_s, double limit_s) {
   loop.runFor(settle_s);
 }
 
-Figures contactAndScan(Phantom phantom, const std::string& board_dir) {
+Figures contactAndScan(Phantom phantom, const std::string& board_dir, double depth_m) {
   RigOptions options;
   options.phantom = phantom;
   options.start_height_m = 0.003;
   options.board_dir = board_dir;
   ClosedLoopRig rig(options);
   Figures figures;
-  rig.setpoints().pushDepth(-0.001);
+  rig.setpoints().pushDepth(-depth_m);
   runUntilIdle(rig, 0.5, 3.0);
   for (const auto& row : rig.loop().trace()) figures.safety_events += row.status != 0;
   const auto& hold = rig.loop().trace();
@@ -91,10 +122,13 @@ Figures contactAndScan(Phantom phantom, const std::string& board_dir) {
   return figures;
 }
 
-// Hold from 0.5 s, contact 4 mm into the dome at 3 s, 10 simulated seconds in all. Returns
-// false if a process failed (non-zero exit); a process that cannot start throws.
+// Hold from 0.5 s, contact 4 mm into the dome at 3 s, 10 simulated seconds in all. The
+// orchestrator sends `reset` first (ius-control starts latched after a restart). Adds the
+// failed bounds to `verdict`; returns false if a process failed (non-zero exit); a process that
+// cannot start throws.
 bool overTheBuses(const std::string& board_dir, const std::string& sim_bin,
-                  const std::string& control_bin) {
+                  const std::string& control_bin, const ius::board::Board& board,
+                  Verdict& verdict) {
   constexpr double kDurationS = 10.0;
   std::printf("\nover the virtual CAN buses: ius-sim + ius-control as processes\n");
   std::printf("  lockstep on the simulated clock; hold at 0.5 s, contact -4 mm at 3 s, %.0f s\n",
@@ -116,12 +150,12 @@ bool overTheBuses(const std::string& board_dir, const std::string& sim_bin,
   const auto& control = run.outcome.control;
 
   const double force = control.number("contact_force_n");
+  const double true_force = sim.number("sim_contact_force_n");
   const double overruns = control.number("overruns");
   const double safety = control.number("safety_events");
   std::printf("  %-34s %12.2e rad\n", "hold error (max joint, at 2.9 s)", run.hold_error_rad);
   std::printf("  %-34s %12.3f N\n", "contact force (ius-control)", force);
-  std::printf("  %-34s %12.3f N\n", "contact force (simulator, true)",
-              sim.number("sim_contact_force_n"));
+  std::printf("  %-34s %12.3f N\n", "contact force (simulator, true)", true_force);
   std::printf("  %-34s %12.0f\n", "control overruns", overruns);
   std::printf("  %-34s %12.1f us\n", "step time max", control.number("step_time_max_us"));
   std::printf("  %-34s %12.0f (%s)\n", "safety events", safety,
@@ -133,19 +167,36 @@ bool overTheBuses(const std::string& board_dir, const std::string& sim_bin,
               run.outcome.control_exit);
   const bool replies_ok =
       run.hold_reply.rfind("ok", 0) == 0 && run.contact_reply.rfind("ok", 0) == 0;
-  const bool in_bounds = overruns == 0 && safety == 0 && force > 0.3 && replies_ok;
-  std::printf("\nmulti-process run %s (0 overruns, 0 safety events, force > 0.3 N)\n",
-              in_bounds ? "within the bounds" : "OUT of bounds");
-  if (overruns > 0) {
+  const double limit = board.limits.force.contact_limit_n;
+  // NaN (a figure missing) fails every bound: each comparison is written to hold only for a
+  // real number in range.
+  verdict.require(safety == 0, "processes: safety events", safety, "!=", 0, "");
+  verdict.require(force > 0.3, "processes: contact force (ius-control)", force, "<=", 0.3, "N");
+  verdict.require(force < limit, "processes: contact force (ius-control)", force, ">=", limit, "N",
+                  " (limits.force.contact_limit_n)");
+  verdict.require(true_force > 0.3, "processes: contact force (simulator)", true_force, "<=", 0.3,
+                  "N");
+  verdict.require(true_force < limit, "processes: contact force (simulator)", true_force,
+                  ">=", limit, "N", " (limits.force.contact_limit_n)");
+  verdict.require(replies_ok, "processes: commands answered ok", 0, "!=", 1, "");
+  // An overrun is a control step longer than the period in wall time. With the RT thread (as
+  // root) it is the controller's figure and a bound; without it (an ordinary thread on a
+  // shared machine) it measures the machine's other load and is printed only.
+  if (options.control_realtime) {
+    verdict.require(overruns == 0, "processes: control overruns", overruns, "!=", 0, "");
+  } else if (overruns != 0) {
     std::printf(
-        "  (an overrun is a control step longer than the period in wall time; ius-control\n"
-        "   runs with --no-rt here, so other load on the machine shows up in it)\n");
+        "  (overruns: ius-control runs without its RT thread here, so other load on the\n"
+        "   machine shows up in it; it is a bound only with the RT thread, as root)\n");
   }
   if (!replies_ok) {
     std::printf("  commands: hold -> '%s', contact -> '%s'\n", run.hold_reply.c_str(),
                 run.contact_reply.c_str());
   }
   const bool exited_ok = run.outcome.sim_exit == 0 && run.outcome.control_exit == 0;
+  verdict.require(exited_ok, "processes: exit codes ius-sim / ius-control",
+                  run.outcome.sim_exit != 0 ? run.outcome.sim_exit : run.outcome.control_exit,
+                  "!=", 0, "");
   if (!exited_ok) {
     std::fprintf(stderr,
                  "ius-demo: a process failed; ius-sim stderr:\n%s\nius-control stderr:\n%s\n",
@@ -154,58 +205,77 @@ bool overTheBuses(const std::string& board_dir, const std::string& sim_bin,
   return exited_ok;
 }
 
-// The build tree's binary, or (installed demo) the one beside this executable.
-std::string beside(const std::string& built, const char* name) {
-  std::error_code error;
-  if (std::filesystem::exists(built, error)) return built;
-  const auto self = std::filesystem::read_symlink("/proc/self/exe", error);
-  return error ? built : (self.parent_path() / name).string();
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string board_dir = "boards/sim";
-  std::string sim_bin = beside(IUS_DEMO_SIM_BIN, "ius-sim");
-  std::string control_bin = beside(IUS_DEMO_CONTROL_BIN, "ius-control");
-  for (int i = 1; i < argc; ++i) {
-    const bool has_value = i + 1 < argc;
-    if (std::strcmp(argv[i], "--board") == 0 && has_value) {
-      board_dir = argv[++i];
-    } else if (std::strcmp(argv[i], "--bin-dir") == 0 && has_value) {
-      const std::string dir = argv[++i];
-      sim_bin = dir + "/ius-sim";
-      control_bin = dir + "/ius-control";
-    } else {
-      std::fprintf(stderr, "usage: %s [--board DIR] [--bin-dir DIR]\n", argv[0]);
-      return 2;
-    }
+  std::string board_dir = ius::paths::defaultBoardDir().string();
+  std::string bin_dir;
+  double depth_mm = 1.0;
+  CLI::App app{
+      "ius-demo: the closed loop on the simulated board (plane and dome), then ius-sim and "
+      "ius-control as processes; exits non-zero when a bound of its verdict fails"};
+  app.add_option("--board", board_dir, "board directory ($IUS_BOARD overrides the default)")
+      ->capture_default_str();
+  app.add_option("--bin-dir", bin_dir,
+                 "where ius-sim and ius-control are (default: this build's, or beside ius-demo)");
+  app.add_option("--depth-mm", depth_mm, "contact depth d_d below the surface, in-process rig")
+      ->check(CLI::Range(0.1, 10.0))
+      ->capture_default_str();
+  if (const auto exit = ius::cli::parse(app, argc, argv)) return *exit;
+  std::string sim_bin = ius::paths::siblingProgram("ius-sim", IUS_DEMO_SIM_BIN).string();
+  std::string control_bin =
+      ius::paths::siblingProgram("ius-control", IUS_DEMO_CONTROL_BIN).string();
+  if (!bin_dir.empty()) {
+    sim_bin = bin_dir + "/ius-sim";
+    control_bin = bin_dir + "/ius-control";
   }
   try {
-    std::printf("ius-demo: board 'sim', MuJoCo plant + Winkler tissue, 1 kHz lockstep\n");
-    std::printf("  contact at d_d = -1 mm, hold 0.5 s, raster 2 x 20 mm at 10 mm/s\n\n");
+    const ius::board::Board board = ius::board::loadBoard(board_dir);
+    std::printf("ius-demo: board '%s', MuJoCo plant + Winkler tissue, 1 kHz lockstep\n",
+                board.name.c_str());
+    std::printf("  contact at d_d = -%.1f mm, hold 0.5 s, raster 2 x 20 mm at 10 mm/s\n\n",
+                depth_mm);
     std::printf("%-8s %10s %12s %14s %14s %10s %9s %8s\n", "phantom", "hold [N]", "|d-d_d| [mm]",
                 "align RMS [deg]", "max dtau [Nm]", "peak [N]", "path [mm]", "safety");
     // The control-core issue's bounds: |d - d_d| RMS <= 0.5 mm, alignment <= 2 deg RMS, no
-    // safety intervention, and on the dome no one-cycle torque step above twice the plane's.
-    bool within = true;
+    // safety intervention, and on the dome no one-cycle torque step above twice the plane's;
+    // and the probe in contact: hold force >= kMinHoldForceN, peak below the board's limit.
+    Verdict rig_verdict;
+    const double limit = board.limits.force.contact_limit_n;
     double plane_torque_step = 0.0;
     for (Phantom phantom : {Phantom::kPlane, Phantom::kDome}) {
-      const Figures f = contactAndScan(phantom, board_dir);
-      std::printf("%-8s %10.3f %12.3f %14.3f %14.3f %10.3f %9.1f %8d\n",
-                  ius::procedure::toString(phantom), f.hold_force_n, f.d_error_rms_mm,
-                  f.alignment_rms_deg, f.max_torque_step_nm, f.peak_force_n, f.path_mm,
-                  f.safety_events);
-      within =
-          within && f.safety_events == 0 && f.d_error_rms_mm <= 0.5 && f.alignment_rms_deg <= 2.0;
+      const Figures f = contactAndScan(phantom, board_dir, depth_mm * 1e-3);
+      const std::string name = ius::procedure::toString(phantom);
+      std::printf("%-8s %10.3f %12.3f %14.3f %14.3f %10.3f %9.1f %8d\n", name.c_str(),
+                  f.hold_force_n, f.d_error_rms_mm, f.alignment_rms_deg, f.max_torque_step_nm,
+                  f.peak_force_n, f.path_mm, f.safety_events);
+      rig_verdict.require(f.safety_events == 0, name + ": safety cycles", f.safety_events, "!=", 0,
+                          "");
+      rig_verdict.require(f.d_error_rms_mm <= 0.5, name + ": |d - d_d| RMS", f.d_error_rms_mm, ">",
+                          0.5, "mm");
+      rig_verdict.require(f.alignment_rms_deg <= 2.0, name + ": alignment RMS", f.alignment_rms_deg,
+                          ">", 2.0, "deg");
+      rig_verdict.require(f.hold_force_n >= kMinHoldForceN, name + ": hold force (not in contact)",
+                          f.hold_force_n, "<", kMinHoldForceN, "N");
+      rig_verdict.require(f.peak_force_n < limit, name + ": peak force", f.peak_force_n,
+                          ">=", limit, "N", " (limits.force.contact_limit_n)");
       if (phantom == Phantom::kPlane) plane_torque_step = f.max_torque_step_nm;
-      if (phantom == Phantom::kDome)
-        within = within && f.max_torque_step_nm <= 2.0 * plane_torque_step;
+      if (phantom == Phantom::kDome) {
+        rig_verdict.require(f.max_torque_step_nm <= 2.0 * plane_torque_step,
+                            name + ": max one-cycle torque step", f.max_torque_step_nm, ">",
+                            2.0 * plane_torque_step, "Nm", " (twice the plane's)");
+      }
     }
     std::printf("\n'safety' counts cycles in which the monitor overrode the controller.\n");
-    std::printf("plane and dome scans %s\n",
-                within ? "within the issue's bounds" : "OUT of bounds");
-    return overTheBuses(board_dir, sim_bin, control_bin) ? 0 : 1;
+    rig_verdict.print("plane and dome scans");
+    Verdict process_verdict;
+    const bool processes_ran =
+        overTheBuses(board_dir, sim_bin, control_bin, board, process_verdict);
+    std::printf("\n");
+    process_verdict.print("multi-process run");
+    const bool all_ok = rig_verdict.ok() && process_verdict.ok() && processes_ran;
+    std::printf("\nius-demo: %s\n", all_ok ? "every bound holds" : "a bound FAILED (exit 1)");
+    return all_ok ? 0 : 1;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "ius-demo: %s\n", error.what());
     return 1;

@@ -2,19 +2,23 @@
 // tissue mesh, saves it as PLY and publishes it through the shared-memory mesh channel that
 // ius-control ingests.
 //
-//   ius-perception --board boards/sim --out mesh.ply [--views 12] [--voxel-mm 1]
+//   ius-perception [--board DIR] [--out mesh.ply] [--views 12] [--voxel-mm 1]
 //                  [--budget 100000] [--seed 1] [--mesh-shm /ius-sim-mesh] [--no-publish] [--once]
 //
+// --board defaults to $IUS_BOARD, else the build tree's boards/sim or, installed,
+// /etc/ius/boards/sim. --help exits 0, a bad argument (`--views abc`) 2.
 // Only the simulated source runs the whole procedure (the rendered frames come from the planned
-// joint poses). After publishing it keeps the channel up until SIGINT/SIGTERM (the channel's
-// creator unlinks it on exit), unless --once.
+// joint poses); a board with another camera source (rtbox: V4L2) is refused with exit 1, which
+// is why the packaged unit is not enabled (deploy/docs/rt-box.md). After publishing it keeps the
+// channel up until SIGINT/SIGTERM (the channel's creator unlinks it on exit), unless --once.
 #include <csignal>
-#include <cstdlib>
 #include <iostream>
 #include <string>
 #include <thread>
 
 #include "board/board.hpp"
+#include "common/board_path.hpp"
+#include "common/command_line.hpp"
 #include "geometry/ply_io.hpp"
 #include "ipc/mesh_channel.hpp"
 #include "perception/pipeline/sim_scan.hpp"
@@ -26,57 +30,37 @@ void onSignal(int) {
   g_stop = 1;
 }
 
-[[noreturn]] void usage(const std::string& error) {
-  std::cerr << "ius-perception: " << error << "\n"
-            << "usage: ius-perception --board DIR [--out mesh.ply] [--views N] [--voxel-mm V]\n"
-            << "                      [--budget TRIANGLES] [--seed S] [--mesh-shm NAME]\n"
-            << "                      [--no-publish] [--once]\n";
-  std::exit(2);
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace ius;
-  std::string board_dir, out, mesh_shm;
-  bool publish = true, once = false;
+  std::string board_dir = paths::defaultBoardDir().string();
+  std::string out, mesh_shm;
+  bool no_publish = false, once = false;
   perception::SimScanOptions options;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage(a + " needs a value");
-      return argv[++i];
-    };
-    try {
-      if (a == "--board")
-        board_dir = value();
-      else if (a == "--out")
-        out = value();
-      else if (a == "--views")
-        options.views.views = std::stoi(value());
-      else if (a == "--voxel-mm")
-        options.tsdf.voxel_m = std::stod(value()) * 1e-3;
-      else if (a == "--budget")
-        options.triangle_budget = std::stoi(value());
-      else if (a == "--seed")
-        options.seed = std::stoull(value());
-      else if (a == "--mesh-shm")
-        mesh_shm = value();
-      else if (a == "--no-publish")
-        publish = false;
-      else if (a == "--once")
-        once = true;
-      else if (a == "--help" || a == "-h")
-        usage("help");
-      else
-        usage("unknown argument '" + a + "'");
-    } catch (const std::logic_error&) {
-      usage(a + ": '" + argv[i] + "' is not a number");
-    }
-  }
-  if (board_dir.empty()) usage("--board is required");
-  if (options.views.views < 1) usage("--views must be >= 1");
-  if (!(options.tsdf.voxel_m > 0.0)) usage("--voxel-mm must be positive");
+  double voxel_mm = options.tsdf.voxel_m * 1e3;
+  CLI::App app{
+      "ius-perception: localises the phantom's plane, orbits the camera, fuses the frames to the "
+      "tissue mesh and publishes it to ius-control (sim camera source only)"};
+  app.add_option("--board", board_dir, "board directory ($IUS_BOARD overrides the default)")
+      ->capture_default_str();
+  app.add_option("--out", out, "also write the mesh as PLY here");
+  app.add_option("--views", options.views.views, "camera views on the orbit")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--voxel-mm", voxel_mm, "TSDF voxel size in mm (truncation: 4 voxels)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--budget", options.triangle_budget, "triangle budget of the published mesh")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--seed", options.seed, "sensor noise seed")->capture_default_str();
+  app.add_option("--mesh-shm", mesh_shm, "mesh channel (default /ius-<board>-mesh)");
+  app.add_flag("--no-publish", no_publish, "do not publish the mesh");
+  app.add_flag("--once", once, "exit after publishing instead of keeping the channel up");
+  if (const auto exit = cli::parse(app, argc, argv)) return *exit;
+  const bool publish = !no_publish;
+  options.tsdf.voxel_m = voxel_mm * 1e-3;
   // Truncation follows the voxel (4 voxels), as in the default 1 mm / 4 mm.
   options.tsdf.truncation_m = 4.0 * options.tsdf.voxel_m;
   try {

@@ -7,13 +7,15 @@
 #include <exception>
 
 #include "bench/bench_registry.hpp"
+#include "common/board_path.hpp"
 #include "orchestrator/sim_session.hpp"
 
 IUS_BENCH(control_step_overruns) {
   constexpr double kMeasured_s = 60.0;
   ius::orchestrator::SimSessionOptions options;
-  options.sim_binary = IUS_SIM_BIN;
-  options.control_binary = IUS_CONTROL_BIN;
+  // Beside the installed ius-bench, or in the build tree.
+  options.sim_binary = ius::paths::siblingProgram("ius-sim", IUS_SIM_BIN).string();
+  options.control_binary = ius::paths::siblingProgram("ius-control", IUS_CONTROL_BIN).string();
   options.board_dir = context.board.directory.string();
   options.duration_s = kMeasured_s + 1.0;
   options.sim_args = {"--realtime"};

@@ -1,0 +1,63 @@
+# Checks that a discovered Catch2 ctest entry which matches no test case FAILS (issue 10 item 25):
+#  1. every entry catch_discover_tests wrote under BUILD_DIR passes `--warn NoTests`;
+#  2. one discovered test executable, asked for a test case that does not exist with those
+#     arguments, exits non-zero (Catch2 v2 returns 2), where without them it exits 0.
+#   cmake -DBUILD_DIR=<build> -P tools/ci/check_catch_entries.cmake
+if(NOT BUILD_DIR)
+  message(FATAL_ERROR "check_catch_entries: pass -DBUILD_DIR=<build dir>")
+endif()
+# Only the discovery scripts ctest runs now: those the CTestTestfiles' current include files name
+# (an earlier configure's scripts stay in the build tree under other hashes).
+file(GLOB_RECURSE testfiles "${BUILD_DIR}/CTestTestfile.cmake")
+set(scripts "")
+foreach(testfile IN LISTS testfiles)
+  file(STRINGS "${testfile}" includes REGEX "^include\\(\"[^\"]*_include-[^\"]*\"\\)")
+  foreach(line IN LISTS includes)
+    string(REGEX REPLACE "^include\\(\"([^\"]*)\"\\)$" "\\1" include_file "${line}")
+    if(NOT EXISTS "${include_file}")
+      continue()
+    endif()
+    file(STRINGS "${include_file}" discovered REGEX "^  include\\(")
+    foreach(entry IN LISTS discovered)
+      string(REGEX REPLACE "^  include\\(\"([^\"]*)\"\\)$" "\\1" script "${entry}")
+      if(EXISTS "${script}")
+        list(APPEND scripts "${script}")
+      endif()
+    endforeach()
+  endforeach()
+endforeach()
+set(entries 0)
+set(missing 0)
+set(executable "")
+foreach(script IN LISTS scripts)
+  file(STRINGS "${script}" lines REGEX "^add_test\\(")
+  foreach(line IN LISTS lines)
+    math(EXPR entries "${entries} + 1")
+    if(NOT line MATCHES " --warn NoTests( |\\))")
+      math(EXPR missing "${missing} + 1")
+      message(SEND_ERROR "${script}: an entry without --warn NoTests: ${line}")
+    elseif(NOT executable AND line MATCHES "^add_test\\( *\\[==\\[[^]]*\\]==\\] +([^ ]+) ")
+      set(executable "${CMAKE_MATCH_1}")
+    endif()
+  endforeach()
+endforeach()
+if(entries EQUAL 0)
+  message(FATAL_ERROR "check_catch_entries: no discovered entries under ${BUILD_DIR} (build first)")
+endif()
+if(missing GREATER 0)
+  message(FATAL_ERROR "check_catch_entries: ${missing} of ${entries} entries run without --warn NoTests")
+endif()
+if(NOT EXISTS "${executable}")
+  message(FATAL_ERROR "check_catch_entries: cannot find a test executable ('${executable}')")
+endif()
+set(no_such_case "ius check: no test case has this name")
+execute_process(COMMAND "${executable}" "${no_such_case}" --warn NoTests
+                RESULT_VARIABLE with_warn OUTPUT_QUIET ERROR_QUIET)
+execute_process(COMMAND "${executable}" "${no_such_case}"
+                RESULT_VARIABLE without_warn OUTPUT_QUIET ERROR_QUIET)
+if(with_warn EQUAL 0)
+  message(FATAL_ERROR "check_catch_entries: ${executable} '${no_such_case}' --warn NoTests "
+                      "exited 0: an entry that runs no test case would pass")
+endif()
+message(STATUS "check_catch_entries: ${entries} entries pass --warn NoTests; a name matching no "
+               "test case exits ${with_warn} with it (${without_warn} without) in ${executable}")
