@@ -16,4 +16,23 @@ if(TARGET ius-sim AND TARGET ius-control)
   target_compile_definitions(test_multiprocess PRIVATE IUS_SIM_BIN="$<TARGET_FILE:ius-sim>"
                                                        IUS_CONTROL_BIN="$<TARGET_FILE:ius-control>")
   add_dependencies(test_multiprocess ius-sim ius-control)
+
+  ius_add_test(test_operator_safety
+    SOURCES test_operator_safety.cpp
+    LIBS ius_orchestrator
+    LABELS integration multiprocess)
+  target_compile_definitions(test_operator_safety PRIVATE IUS_SIM_BIN="$<TARGET_FILE:ius-sim>"
+                                                          IUS_CONTROL_BIN="$<TARGET_FILE:ius-control>")
+  add_dependencies(test_operator_safety ius-sim ius-control)
+endif()
+
+if(TARGET ius-sim AND TARGET ius-control)
+  # Issue 10 items 11, 12, 23, 24: ius-sim or ius-control lost (killed, not yet started).
+  ius_add_test(test_process_loss
+    SOURCES test_process_loss.cpp
+    LIBS ius_orchestrator ius_board ius_can
+    LABELS integration multiprocess)
+  target_compile_definitions(test_process_loss PRIVATE IUS_SIM_BIN="$<TARGET_FILE:ius-sim>"
+                                                       IUS_CONTROL_BIN="$<TARGET_FILE:ius-control>")
+  add_dependencies(test_process_loss ius-sim ius-control)
 endif()

@@ -139,6 +139,16 @@ void ControlLoop::run() noexcept {
     status_.cycle.store(tick.cycle, std::memory_order_relaxed);
     trigger_.cycleDone(tick);
   }
+  if (trigger_.lost()) {
+    // No cycle source (a dead simulator, a dead clock): the drives' own SYNC-loss reaction
+    // brakes them; say torque off in case the bus still carries it.
+    if (io_ != nullptr) {
+      io_->disableTorque();
+      io_->sendTorque(std::array<double, 7>{});
+    }
+    status_.torque_on.store(false);
+    status_.trigger_lost.store(true);
+  }
 }
 
 }  // namespace ius::apps

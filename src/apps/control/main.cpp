@@ -16,6 +16,7 @@
 #include <string>
 #include <thread>
 
+#include "apps/checks/startup_checks.hpp"
 #include "apps/control/can_robot_io.hpp"
 #include "apps/control/control_core.hpp"
 #include "apps/control/control_loop.hpp"
@@ -23,7 +24,9 @@
 #include "apps/control/mesh_distance.hpp"
 #include "apps/control/mesh_ingest.hpp"
 #include "apps/control/shared_clock_trigger.hpp"
+#include "apps/control/surface_swap.hpp"
 #include "board/board.hpp"
+#include "common/board_path.hpp"
 #include "common/command_line.hpp"
 #include "control/runtime/command_parser.hpp"
 #include "control/runtime/command_result.hpp"
@@ -46,8 +49,8 @@ extern "C" void onSignal(int signal_number) {
 }
 
 struct Options {
-  std::string board = "boards/sim";
-  bool check_rt = false;
+  std::string board = ius::paths::defaultBoardDir().string();
+  bool check = false;
   bool rt = true;
   double duration_s = 0.0;  // 0: until a signal
   std::string socket = ius::runtime::defaultCommandSocketPath().string();
@@ -60,6 +63,8 @@ struct Options {
   std::string bus_prefix;
   std::string io;  // "can" or "none"; default: can with --sim-clock or on hardware
   std::string tare_file = "ius-control-ft-tare.txt";
+  double log_max_mb = 64.0;  // the RT log rotates at this size
+  int log_keep = 8;          // rotated logs kept
   double tare_max_age_s = 3600.0;
 };
 
@@ -67,13 +72,21 @@ std::optional<int> parseOptions(int argc, char** argv, Options& options) {
   CLI::App app{"ius-control: the RT control process (operator commands on a Unix socket)",
                "ius-control"};
   app.add_option("--board", options.board, "board directory")->capture_default_str();
-  app.add_flag("--check-rt", options.check_rt, "report the RT set-up of this machine and exit");
+  app.add_flag("--check,--check-rt", options.check,
+               "run every start-up check (board, URDF model, bus load, rt_cpu, RT set-up), "
+               "print each and exit non-zero on any failure");
   app.add_option("--duration", options.duration_s, "run for S seconds (0: until a signal)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--socket", options.socket, "command socket path")->capture_default_str();
   app.add_option("--socket-group", options.socket_group,
                  "group allowed on the command socket (name or gid; default: the process's)");
   app.add_option("--log", options.log, "RT log file")->capture_default_str();
+  app.add_option("--log-max-mb", options.log_max_mb, "rotate the RT log at this size (0: never)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--log-keep", options.log_keep, "rotated RT logs kept")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app.add_option("--stats", options.stats, "cycle statistics file")->capture_default_str();
   app.add_option("--state-shm", options.state_shm, "robot-state channel (default /ius-<board>-state)");
   app.add_option("--mesh-shm", options.mesh_shm, "mesh channel (default /ius-<board>-mesh)");
@@ -91,13 +104,6 @@ std::optional<int> parseOptions(int argc, char** argv, Options& options) {
   if (const auto exit_code = ius::cli::parse(app, argc, argv)) return exit_code;
   options.rt = !no_rt;
   return std::nullopt;
-}
-
-int checkRt(const ius::board::Board& board) {
-  const auto inputs =
-      ius::runtime::readRtCheckInputs(board.control.rt_cpu, board.control.rt_priority);
-  std::fputs(ius::runtime::formatRtCheck(ius::runtime::evaluateRtCheck(inputs)).c_str(), stdout);
-  return 0;  // a report, not a gate: development machines are not RT
 }
 
 std::string describeStatus(const ius::apps::ControlLoopStatus& s) {
@@ -157,17 +163,36 @@ int run(const Options& options, const ius::board::Board& board) {
   runtime::SpscRing<runtime::CommandResult> results(64);
   runtime::StopChannel stop_channel;
   std::atomic<std::uint64_t> client_activity{0};
+  // ius-sim's clock, attached to only (never created: nothing is left behind if it never
+  // comes), waiting with a timeout that a signal cuts short.
+  std::unique_ptr<can::SharedClock> sim_clock, sim_done;
+  if (!options.sim_clock.empty()) {
+    std::fprintf(stderr, "ius-control: waiting for the simulator's clock '%s'\n",
+                 options.sim_clock.c_str());
+    const auto signalled = [] { return g_signal.load() != 0; };
+    sim_clock = can::SharedClock::openWhenReady(options.sim_clock, 60.0, signalled);
+    if (sim_clock) {
+      sim_done = can::SharedClock::openWhenReady(options.sim_clock + "_done", 5.0, signalled);
+    }
+    if (!sim_clock || !sim_done) {
+      std::fprintf(stderr,
+                   "ius-control: stopped by a signal while waiting for the simulator's clock "
+                   "'%s'\n",
+                   options.sim_clock.c_str());
+      return 1;
+    }
+  }
   auto stats = std::make_unique<runtime::CycleStatistics>(period_ns);
   runtime::RingLogger logger(1u << 14);
-  logger.start(options.log);
+  runtime::LogFileOptions log_options;
+  log_options.max_file_bytes = static_cast<std::uint64_t>(options.log_max_mb * 1024.0 * 1024.0);
+  log_options.keep_files = options.log_keep;
+  logger.start(options.log, log_options);  // appends: a restart keeps the crash evidence
   ipc::RobotStateWriter state_writer(state_shm);
 
   // The cycle source: ius-sim's shared clock in lockstep, else the wall clock.
-  std::unique_ptr<can::SharedClock> sim_clock, sim_done;
   std::unique_ptr<runtime::CycleTrigger> trigger_owner;
-  if (!options.sim_clock.empty()) {
-    sim_clock = std::make_unique<can::SharedClock>(options.sim_clock);
-    sim_done = std::make_unique<can::SharedClock>(options.sim_clock + "_done", -1);
+  if (sim_clock) {
     trigger_owner = std::make_unique<SharedClockTrigger>(*sim_clock, *sim_done, period_ns);
   } else {
     trigger_owner = std::make_unique<runtime::WallClockTrigger>(period_ns);
@@ -197,6 +222,10 @@ int run(const Options& options, const ius::board::Board& board) {
          ++c) {
       status = can_io->startup();
       trigger.cycleDone(tick);
+    }
+    if (trigger.lost()) {
+      throw std::runtime_error("the cycle trigger was lost during CAN start-up: " +
+                               std::string(trigger.lostReason()));
     }
     if (g_signal.load() != 0) {
       std::fprintf(stderr, "ius-control: signal %s during CAN start-up: the drives were never "
@@ -259,23 +288,10 @@ int run(const Options& options, const ius::board::Board& board) {
                               state->tcp_position[2]);
     return signedDistanceToMesh(mesh, tcp);
   };
-  hooks.swap_in = [&surface_slot, &board](std::shared_ptr<const geometry::TriangleMesh> mesh) {
-    // The chart origin: the mesh's highest vertex (the top of the phantom).
-    Eigen::Vector3d top = mesh->vertices.empty() ? Eigen::Vector3d::Zero() : mesh->vertices[0];
-    for (const auto& v : mesh->vertices) {
-      if (v.z() > top.z()) top = v;
-    }
-    const surface::SurfaceBuildParams build = surface::buildParamsFromBoard(board, top);
-    const surface::SurfaceBuildResult built = surface::buildSurfaceModel(*mesh, build);
-    if (!built.ok()) {
-      std::fprintf(stderr, "ius-control: mesh rejected by the surface build: %s\n",
-                   built.error.c_str());
-      return;
-    }
-    surface_slot.publish(built.model);
-    std::fprintf(stderr, "ius-control: surface swapped in (%zu triangles)\n",
-                 mesh->triangles.size());
-  };
+  // Plausibility against the board, the surface build, then the slot (a refused mesh leaves the
+  // previous surface in place).
+  SurfaceSwap surface_swap(board, surface_slot);
+  surface_swap.attachTo(hooks);
   MeshIngest ingest(mesh_shm, hooks, 0.001);
   ingest.start();
 
@@ -321,7 +337,7 @@ int run(const Options& options, const ius::board::Board& board) {
     trigger.requestStop();
   }
   if (loop.status().trigger_lost.load()) {
-    std::fprintf(stderr, "ius-control: the cycle trigger was lost: %s\n", "no cycle from the trigger");
+    std::fprintf(stderr, "ius-control: the cycle trigger was lost: %s\n", trigger.lostReason());
     exit_code = 1;
   }
   ingest.stop();
@@ -356,9 +372,12 @@ int run(const Options& options, const ius::board::Board& board) {
     std::printf("master_events %llu count\n",
                 static_cast<unsigned long long>(can_io->masterEvents()));
   }
-  std::printf("meshes_swapped %llu count\nmeshes_rejected %llu count\n",
+  std::printf("meshes_swapped %llu count\nmeshes_rejected %llu count\n"
+              "mesh_channel_reopened %llu count\n",
               static_cast<unsigned long long>(ingest.swapped()),
-              static_cast<unsigned long long>(ingest.rejected()));
+              static_cast<unsigned long long>(ingest.rejected()),
+              static_cast<unsigned long long>(ingest.reopened()));
+  if (!ingest.lastError().empty()) std::printf("mesh_last_rejection %s\n", ingest.lastError().c_str());
   const std::string error = runtime::exportCycleStatistics(*stats, options.stats);
   if (!error.empty()) std::fprintf(stderr, "warning: %s\n", error.c_str());
   return exit_code;
@@ -370,8 +389,16 @@ int main(int argc, char** argv) {
   Options options;
   if (const auto exit_code = parseOptions(argc, argv, options)) return *exit_code;
   try {
+    using ius::apps::ProcessKind;
+    const auto checks = ius::apps::runStartupChecks(options.board, ProcessKind::kControl);
+    if (options.check) return ius::apps::printStartupChecks(checks, stdout);
+    // The same checks gate every start: a board that fails one never drives the arm.
+    if (!ius::apps::startupChecksPassed(checks)) {
+      ius::apps::printStartupChecks(checks, stderr);
+      std::fprintf(stderr, "ius-control: refusing to start: a start-up check failed\n");
+      return 1;
+    }
     const ius::board::Board board = ius::board::loadBoard(options.board);
-    if (options.check_rt) return checkRt(board);
     struct sigaction action {};
     action.sa_handler = onSignal;
     sigaction(SIGINT, &action, nullptr);
