@@ -8,6 +8,11 @@ ius_add_test(test_bus_lockstep
   LIBS ius_bus_sim ius_control_app ius_plant ius_board
   LABELS integration)
 
+ius_add_test(test_operator_safety_rig
+  SOURCES bus_rig.cpp test_operator_safety_rig.cpp
+  LIBS ius_bus_sim ius_control_app ius_plant ius_board
+  LABELS integration)
+
 if(TARGET ius-sim AND TARGET ius-control)
   ius_add_test(test_multiprocess
     SOURCES test_multiprocess.cpp

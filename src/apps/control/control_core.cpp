@@ -401,10 +401,13 @@ void ControlCore::step(const CoreInput& input, CoreOutput& output) noexcept {
                input.joints_newest_stamp_s};
   si.overrun = input.overrun;
   si.operator_stop = stop_requested_;
+  // The drives were up with torque on last cycle: one dropping out now is a fault.
+  si.drive_disabled = torque_expected_ && !input.drives_enabled;
   si.kinematics = &controller_data_.robot;  // this cycle's, for q_
   safety::SafetyOutput so;
   safety::safetyStep(safety_model_, safety_data_, si, so);
   stop_requested_ = false;  // latched by the monitor now
+  torque_expected_ = so.torque_enabled && input.drives_enabled && !reset_pending_;
   if (so.torque_enabled) {
     controller::noteAppliedTorque(controller_data_, so.tau);
   } else {

@@ -153,6 +153,7 @@ class ControlCore {
   runtime::CommandResult deferred_;
   TareState tare_ = TareState::kNone;
   bool drives_enabled_ = false;
+  bool torque_expected_ = false;  // the drives came up after the reset and torque is on
   bool joints_ok_ = false;
   double time_s_ = 0.0;
   const surface::SurfaceModel* mesh_seen_ = nullptr;

@@ -84,7 +84,7 @@ const char* toString(Watch watch) {
       "joint_velocity",     "joint_torque",  "workspace",   "keep_out",    "penetration",
       "orientation",        "joints_age",    "joint_lost",  "ft_age",      "mesh_age",
       "command_age",        "overrun",       "non_finite",  "ft_saturated", "operator_stop",
-      "reset"};
+      "drive_disabled",     "reset"};
   static_assert(sizeof(kNames) / sizeof(kNames[0]) == kWatchCount + 1);
   return kNames[static_cast<std::size_t>(watch)];
 }
@@ -124,6 +124,8 @@ std::array<Reaction, kWatchCount> defaultReactions() {
   // A saturated sensor is a force-limit event: the force is at least the range, above every limit.
   r[slot(Watch::kFtSaturated)] = Reaction::kRetreat;
   r[slot(Watch::kOperatorStop)] = Reaction::kStop1;
+  // One drive dropped out (its own fault reaction brakes it): the others are damped to rest.
+  r[slot(Watch::kDriveDisabled)] = Reaction::kStop1;
   return r;
 }
 
@@ -202,6 +204,7 @@ SafetyState safetyStep(const SafetyModel& model, SafetyData& data, const SafetyI
     data.start_time_s = input.time_s;
   }
   eval.check(Watch::kOperatorStop, input.operator_stop, 1.0, 0.0);
+  eval.check(Watch::kDriveDisabled, input.drive_disabled, 0.0, 1.0);
   const bool finite = input.q.allFinite() && input.qdot.allFinite() &&
                       input.tau_command.allFinite() && (!input.ft_valid || input.force.allFinite());
   eval.check(Watch::kNonFinite, !finite, 0.0, 0.0);

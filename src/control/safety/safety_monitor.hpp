@@ -78,6 +78,7 @@ struct SafetyInput {
   InputStamps stamps;  // command_s and mesh_s are watched in surface mode only
   bool overrun = false;  // the previous cycle missed its deadline
   bool operator_stop = false;  // the operator asked for a stop: category 1, latched until reset
+  bool drive_disabled = false;  // a drive left Operation Enabled while torque was commanded
   // Optional: forwardKinematics and computeGravity of the same robot model, done this cycle
   // (controller::updateKinematics does both). Used only if its q equals q.
   const model::Data* kinematics = nullptr;
