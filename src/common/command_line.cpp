@@ -1,8 +1,46 @@
 #include "common/command_line.hpp"
 
+#include <cmath>
 #include <cstdio>
+#include <exception>
+#include <string>
 
 namespace ius::cli {
+
+namespace {
+
+CLI::Validator numberCheck(bool allow_zero) {
+  return CLI::Validator(
+      [allow_zero](std::string& text) -> std::string {
+        double value = 0.0;
+        std::size_t used = 0;
+        try {
+          value = std::stod(text, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used == 0 || used != text.size() || !std::isfinite(value)) {
+          return "'" + text + "' is not a number";
+        }
+        if (allow_zero ? value < 0.0 : value <= 0.0) {
+          return "'" + text + "' is not " + (allow_zero ? ">= 0" : "> 0");
+        }
+        return "";
+      },
+      allow_zero ? "NUMBER >= 0" : "NUMBER > 0");
+}
+
+}  // namespace
+
+const CLI::Validator& nonNegativeNumber() {
+  static const CLI::Validator check = numberCheck(true);
+  return check;
+}
+
+const CLI::Validator& positiveNumber() {
+  static const CLI::Validator check = numberCheck(false);
+  return check;
+}
 
 std::optional<int> parse(CLI::App& app, int argc, char** argv) {
   try {

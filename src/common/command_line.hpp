@@ -14,6 +14,11 @@ namespace ius::cli {
 
 inline constexpr int kUsageExitCode = 2;
 
+// Number checks whose message names the value ("--duration: 'abc' is not a number"), unlike
+// CLI11's, which print the whole double range.
+const CLI::Validator& nonNegativeNumber();
+const CLI::Validator& positiveNumber();
+
 // Parses argv into `app`. nullopt: go on; otherwise the process's exit code (0 after --help,
 // kUsageExitCode after an error), with the text already printed.
 std::optional<int> parse(CLI::App& app, int argc, char** argv);

@@ -1,8 +1,8 @@
 #pragma once
 // The scripted run on the dome that the multi-process test and ius-demo share: reset (the
-// controller starts latched) and hold the arm from hold_at_s (simulated), sample the held posture at hold_sample_at_s, then optionally
-// command contact at contact_depth_m (negative: into the tissue) at contact_at_s, and let
-// ius-sim run to the end of its duration.
+// controller starts latched) and hold the arm from hold_at_s (simulated), sample the held posture
+// at hold_sample_at_s, then optionally command contact at contact_depth_m (negative: into the
+// tissue) at contact_at_s, and let ius-sim run to the end of its duration.
 #include <limits>
 #include <optional>
 #include <string>

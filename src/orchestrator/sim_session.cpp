@@ -150,9 +150,10 @@ void SimSession::startControl() {
             }
           },
           [&] { checkRunning("before its command socket was up"); }, options_.wait_timeout_s)) {
-    throw OrchestratorError(label(control_) + " did not open its command socket '" + socket_path_ +
-                            "' within " + std::to_string(options_.wait_timeout_s) +
-                            " s; its stderr: " + tail(slurp(scratch_.path("control.err" + suffix))));
+    throw OrchestratorError(
+        label(control_) + " did not open its command socket '" + socket_path_ + "' within " +
+        std::to_string(options_.wait_timeout_s) +
+        " s; its stderr: " + tail(slurp(scratch_.path("control.err" + suffix))));
   }
 }
 

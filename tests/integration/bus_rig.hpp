@@ -8,8 +8,8 @@
 
 #include "apps/control/can_robot_io.hpp"
 #include "apps/control/control_core.hpp"
-#include "control/runtime/command_result.hpp"
 #include "board/board.hpp"
+#include "control/runtime/command_result.hpp"
 #include "control/surface/surface_slot.hpp"
 #include "drivers/can/clock.hpp"
 #include "sim/bus_sim/bus_simulator.hpp"

@@ -196,8 +196,8 @@ TEST_CASE("process: every commanded move is checked against the limits before it
   REQUIRE(state);
   char small[160];
   std::snprintf(small, sizeof small, "move_joints %.5f %.5f %.5f %.5f %.5f %.5f %.5f 2.0",
-                state->q[0] + 0.05, state->q[1], state->q[2], state->q[3], state->q[4],
-                state->q[5], state->q[6]);
+                state->q[0] + 0.05, state->q[1], state->q[2], state->q[3], state->q[4], state->q[5],
+                state->q[6]);
   const std::string ok = session.sendCommand(small);
   INFO(ok);
   CHECK(startsWith(ok, "ok move_joints"));

@@ -412,7 +412,8 @@ TEST_CASE("an operator stop is a category-1 stop: damped, then torque off, latch
   CHECK(out.state == SafetyState::kStop1);
   CHECK(rig.data.cause == Watch::kOperatorStop);
   CHECK(out.torque_enabled);  // the braking phase
-  const int braking_cycles = static_cast<int>(rig.model.limits.stop1_duration_s / rig.model.period_s);
+  const int braking_cycles =
+      static_cast<int>(rig.model.limits.stop1_duration_s / rig.model.period_s);
   for (int i = 0; i < braking_cycles + 2; ++i) out = rig.step();
   CHECK_FALSE(out.torque_enabled);
   CHECK(out.tau.isZero());

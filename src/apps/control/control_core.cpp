@@ -31,10 +31,14 @@ CoreInput coreInputFromIo(const RobotIo& io, const ipc::RobotStateSample& state,
 
 const char* toString(TareState state) noexcept {
   switch (state) {
-    case TareState::kNone: return "none";
-    case TareState::kProvisional: return "provisional";
-    case TareState::kStored: return "stored";
-    case TareState::kVerified: return "verified";
+    case TareState::kNone:
+      return "none";
+    case TareState::kProvisional:
+      return "provisional";
+    case TareState::kStored:
+      return "stored";
+    case TareState::kVerified:
+      return "verified";
   }
   return "unknown";
 }
@@ -94,8 +98,7 @@ bool ControlCore::startSurfaceMode() noexcept {
 CommandResult ControlCore::checkMotionAllowed(const runtime::Command& command) const noexcept {
   if (restarted_ && !reset_pending_) return resultFor(command, Refusal::kRestarted);
   if (safety_data_.state != safety::SafetyState::kNormal) {
-    return resultFor(command, Refusal::kSafetyLatched, -1,
-                     static_cast<double>(safety_data_.state));
+    return resultFor(command, Refusal::kSafetyLatched, -1, static_cast<double>(safety_data_.state));
   }
   if (!have_q_ || !joints_ok_) return resultFor(command, Refusal::kNoFeedback);
   if (reset_pending_ || !drives_enabled_) return resultFor(command, Refusal::kDrivesDisabled);
@@ -128,9 +131,8 @@ CommandResult ControlCore::checkMove(const runtime::Command& command) noexcept {
   for (int i = 0; i < 7; ++i) {
     const double target = command.joints_rad[i];
     if (!(target >= joint_limits_.position_min(i) && target <= joint_limits_.position_max(i))) {
-      const double limit =
-          target < joint_limits_.position_min(i) ? joint_limits_.position_min(i)
-                                                 : joint_limits_.position_max(i);
+      const double limit = target < joint_limits_.position_min(i) ? joint_limits_.position_min(i)
+                                                                  : joint_limits_.position_max(i);
       return resultFor(command, Refusal::kJointPosition, i, target, limit);
     }
     delta[i] = target - q_[i];
@@ -162,7 +164,8 @@ CommandResult ControlCore::checkMove(const runtime::Command& command) noexcept {
     peak = std::max(peak, (move_jacobian_.topRows<3>() * qdot).norm());
   }
   const double speed_limit = kMovePlanningMargin * probe_speed_max_;
-  if (!(peak <= speed_limit)) return resultFor(command, Refusal::kProbeSpeed, -1, peak, speed_limit);
+  if (!(peak <= speed_limit))
+    return resultFor(command, Refusal::kProbeSpeed, -1, peak, speed_limit);
   return resultFor(command);
 }
 

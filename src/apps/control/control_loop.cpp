@@ -115,7 +115,8 @@ void ControlLoop::run() noexcept {
       status_.tare.store(static_cast<std::uint32_t>(core_->tare()), std::memory_order_relaxed);
     }
     // The stop is latched by the step that just ran: now it counts as applied.
-    if (links_.stop != nullptr && stop_request != stop_seen_) links_.stop->markApplied(stop_request);
+    if (links_.stop != nullptr && stop_request != stop_seen_)
+      links_.stop->markApplied(stop_request);
     stop_seen_ = stop_request;
     state_.tau_command = tau_;
     state_.mode = static_cast<std::uint32_t>(mode_);

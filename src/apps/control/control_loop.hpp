@@ -57,13 +57,13 @@ enum class LogKind : std::uint32_t { kCycle = 1, kCommand = 2 };
 
 struct ControlLoopStatus {  // written by the RT loop, read by the command server's "status"
   std::atomic<std::uint64_t> cycle{0};
-  std::atomic<bool> restarted{true};       // latched until the first successful reset
+  std::atomic<bool> restarted{true};        // latched until the first successful reset
   std::atomic<bool> drives_enabled{false};  // the drives' real CiA 402 state, as last read
   std::atomic<bool> torque_on{false};       // the loop is commanding torque
   std::atomic<std::uint32_t> tare{0};       // TareState
   std::atomic<std::uint64_t> tares{0};      // tares taken (the main stores a verified one)
   std::atomic<bool> trigger_lost{false};    // the cycle source stopped: the loop has ended
-  std::atomic<std::uint32_t> mode{0};  // runtime::CommandType of the active command
+  std::atomic<std::uint32_t> mode{0};       // runtime::CommandType of the active command
   std::atomic<std::uint64_t> last_command{0};
   std::atomic<bool> in_contact{false};
   std::atomic<bool> io_attached{false};

@@ -21,7 +21,8 @@ std::optional<StoredTare> loadStoredTare(const std::filesystem::path& path, doub
   in >> tag >> written_s;
   for (int k = 0; k < 6; ++k) in >> tare.offset[k];
   if (!in || tag != "ft_tare" || !tare.offset.allFinite() || !std::isfinite(written_s)) {
-    why = "stored tare '" + path.string() + "' does not parse (expected 'ft_tare <time> 6 numbers')";
+    why =
+        "stored tare '" + path.string() + "' does not parse (expected 'ft_tare <time> 6 numbers')";
     return std::nullopt;
   }
   tare.age_s = static_cast<double>(std::time(nullptr)) - written_s;

@@ -76,19 +76,20 @@ std::optional<int> parseOptions(int argc, char** argv, Options& options) {
                "run every start-up check (board, URDF model, bus load, rt_cpu, RT set-up), "
                "print each and exit non-zero on any failure");
   app.add_option("--duration", options.duration_s, "run for S seconds (0: until a signal)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(ius::cli::nonNegativeNumber());
   app.add_option("--socket", options.socket, "command socket path")->capture_default_str();
   app.add_option("--socket-group", options.socket_group,
                  "group allowed on the command socket (name or gid; default: the process's)");
   app.add_option("--log", options.log, "RT log file")->capture_default_str();
   app.add_option("--log-max-mb", options.log_max_mb, "rotate the RT log at this size (0: never)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(ius::cli::nonNegativeNumber())
       ->capture_default_str();
   app.add_option("--log-keep", options.log_keep, "rotated RT logs kept")
-      ->check(CLI::NonNegativeNumber)
+      ->check(ius::cli::nonNegativeNumber())
       ->capture_default_str();
   app.add_option("--stats", options.stats, "cycle statistics file")->capture_default_str();
-  app.add_option("--state-shm", options.state_shm, "robot-state channel (default /ius-<board>-state)");
+  app.add_option("--state-shm", options.state_shm,
+                 "robot-state channel (default /ius-<board>-state)");
   app.add_option("--mesh-shm", options.mesh_shm, "mesh channel (default /ius-<board>-mesh)");
   bool no_rt = false;
   app.add_flag("--no-rt", no_rt, "an ordinary thread: no SCHED_FIFO, CPU pinning or mlockall");
@@ -99,7 +100,7 @@ std::optional<int> parseOptions(int argc, char** argv, Options& options) {
   app.add_option("--tare-file", options.tare_file, "where a verified F/T tare is kept")
       ->capture_default_str();
   app.add_option("--tare-max-age", options.tare_max_age_s, "oldest stored tare used, s")
-      ->check(CLI::NonNegativeNumber)
+      ->check(ius::cli::nonNegativeNumber())
       ->capture_default_str();
   if (const auto exit_code = ius::cli::parse(app, argc, argv)) return exit_code;
   options.rt = !no_rt;
@@ -109,7 +110,8 @@ std::optional<int> parseOptions(int argc, char** argv, Options& options) {
 std::string describeStatus(const ius::apps::ControlLoopStatus& s) {
   using namespace ius;
   const auto state = static_cast<safety::SafetyState>(s.safety_state.load());
-  return std::string("mode=") + runtime::toString(static_cast<runtime::CommandType>(s.mode.load())) +
+  return std::string("mode=") +
+         runtime::toString(static_cast<runtime::CommandType>(s.mode.load())) +
          " cycle=" + std::to_string(s.cycle.load()) +
          " last_command=" + std::to_string(s.last_command.load()) +
          " io=" + (s.io_attached.load() ? "attached" : "none") +
@@ -228,8 +230,10 @@ int run(const Options& options, const ius::board::Board& board) {
                                std::string(trigger.lostReason()));
     }
     if (g_signal.load() != 0) {
-      std::fprintf(stderr, "ius-control: signal %s during CAN start-up: the drives were never "
-                   "enabled, exiting\n", strsignal(g_signal.load()));
+      std::fprintf(stderr,
+                   "ius-control: signal %s during CAN start-up: the drives were never "
+                   "enabled, exiting\n",
+                   strsignal(g_signal.load()));
       return 0;
     }
     if (status != canopen::StartupStatus::kReady) {
@@ -268,13 +272,13 @@ int run(const Options& options, const ius::board::Board& board) {
   // A reset answers when the drives report Operation Enabled (ControlCore::kResetTimeout of the
   // loop's clock, which may run slower than the wall clock in simulation).
   server_options.ack_timeout_s = 2.0;
-  runtime::CommandServer server(options.socket, runtime::commandLimitsFromBoard(board), commands,
-                                results, stop_channel,
-                                [&loop, &client_activity] {
-                                  client_activity.fetch_add(1, std::memory_order_relaxed);
-                                  return describeStatus(loop.status());
-                                },
-                                server_options);
+  runtime::CommandServer server(
+      options.socket, runtime::commandLimitsFromBoard(board), commands, results, stop_channel,
+      [&loop, &client_activity] {
+        client_activity.fetch_add(1, std::memory_order_relaxed);
+        return describeStatus(loop.status());
+      },
+      server_options);
   server.start();
 
   MeshIngestHooks hooks;
@@ -316,8 +320,10 @@ int run(const Options& options, const ius::board::Board& board) {
       if (can_io && can_io->ftDriver() && tares != tares_stored &&
           loop.status().tare.load() == static_cast<std::uint32_t>(TareState::kVerified)) {
         tares_stored = tares;
-        const std::string error = saveStoredTare(options.tare_file, can_io->ftDriver()->tareOffset());
-        if (!error.empty()) std::fprintf(stderr, "warning: F/T tare not stored: %s\n", error.c_str());
+        const std::string error =
+            saveStoredTare(options.tare_file, can_io->ftDriver()->tareOffset());
+        if (!error.empty())
+          std::fprintf(stderr, "warning: F/T tare not stored: %s\n", error.c_str());
       }
       if (options.duration_s > 0 &&
           static_cast<double>(runtime::monotonicNowNs() - start) * 1e-9 >= options.duration_s) {
@@ -372,12 +378,14 @@ int run(const Options& options, const ius::board::Board& board) {
     std::printf("master_events %llu count\n",
                 static_cast<unsigned long long>(can_io->masterEvents()));
   }
-  std::printf("meshes_swapped %llu count\nmeshes_rejected %llu count\n"
-              "mesh_channel_reopened %llu count\n",
-              static_cast<unsigned long long>(ingest.swapped()),
-              static_cast<unsigned long long>(ingest.rejected()),
-              static_cast<unsigned long long>(ingest.reopened()));
-  if (!ingest.lastError().empty()) std::printf("mesh_last_rejection %s\n", ingest.lastError().c_str());
+  std::printf(
+      "meshes_swapped %llu count\nmeshes_rejected %llu count\n"
+      "mesh_channel_reopened %llu count\n",
+      static_cast<unsigned long long>(ingest.swapped()),
+      static_cast<unsigned long long>(ingest.rejected()),
+      static_cast<unsigned long long>(ingest.reopened()));
+  if (!ingest.lastError().empty())
+    std::printf("mesh_last_rejection %s\n", ingest.lastError().c_str());
   const std::string error = runtime::exportCycleStatistics(*stats, options.stats);
   if (!error.empty()) std::fprintf(stderr, "warning: %s\n", error.c_str());
   return exit_code;

@@ -74,7 +74,7 @@ std::optional<int> parseOptions(int argc, char** argv, Options& o) {
       "ius-sim"};
   app.add_option("--board", o.board, "board directory")->capture_default_str();
   app.add_option("--duration", o.duration_s, "simulated seconds to run (0: until a signal)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(ius::cli::nonNegativeNumber())
       ->capture_default_str();
   app.add_flag("--realtime", o.realtime, "no faster than the wall clock");
   app.add_option("--clock", o.clock, "shared clock name (the controller's --sim-clock)")
@@ -89,16 +89,16 @@ std::optional<int> parseOptions(int argc, char** argv, Options& o) {
   app.add_option("--height", o.height_m, "probe height above the crown at start (m)")
       ->capture_default_str();
   app.add_option("--wait", o.wait_s, "wall seconds to wait for the controller's first cycle")
-      ->check(CLI::PositiveNumber)
+      ->check(ius::cli::positiveNumber())
       ->capture_default_str();
   app.add_option("--controller-timeout", o.controller_timeout_s,
                  "wall seconds without a controller cycle after which it is gone and the "
                  "simulator runs on in real time without it")
-      ->check(CLI::PositiveNumber)
+      ->check(ius::cli::positiveNumber())
       ->capture_default_str();
   app.add_option("--after-loss", o.after_loss_s,
                  "simulated seconds to run on after the controller is gone")
-      ->check(CLI::NonNegativeNumber)
+      ->check(ius::cli::nonNegativeNumber())
       ->capture_default_str();
   app.add_option("--sync-loss-periods", o.sync_loss_periods,
                  "control periods without SYNC after which an enabled drive faults")
@@ -116,7 +116,7 @@ std::optional<int> parseOptions(int argc, char** argv, Options& o) {
                                       "node id of a drive that goes silent at --silence-at")
                            ->check(CLI::Range(1, 127));
   app.add_option("--silence-at", o.silence_at_s, "simulated time the node goes silent (s)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(ius::cli::nonNegativeNumber())
       ->needs(silence_node);
   app.add_flag("--check", o.check,
                "run every start-up check (board, model, bus load), print each and exit: 0 if "

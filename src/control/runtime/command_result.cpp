@@ -6,23 +6,40 @@ namespace ius::runtime {
 
 const char* toString(Refusal refusal) noexcept {
   switch (refusal) {
-    case Refusal::kNone: return "none";
-    case Refusal::kSafetyLatched: return "safety_latched";
-    case Refusal::kRestarted: return "restarted";
-    case Refusal::kDrivesDisabled: return "drives_disabled";
-    case Refusal::kNoFeedback: return "no_feedback";
-    case Refusal::kNoMesh: return "no_mesh";
-    case Refusal::kNotOnSurface: return "not_on_surface";
-    case Refusal::kOrientation: return "orientation";
-    case Refusal::kNotTared: return "not_tared";
-    case Refusal::kNotInContactMode: return "not_in_contact";
-    case Refusal::kJointPosition: return "joint_position";
-    case Refusal::kJointVelocity: return "joint_velocity";
-    case Refusal::kJointAcceleration: return "joint_acceleration";
-    case Refusal::kProbeSpeed: return "probe_speed";
-    case Refusal::kSetpointRejected: return "setpoint_rejected";
-    case Refusal::kResetRefused: return "reset_refused";
-    case Refusal::kNotAcknowledged: return "not_acknowledged";
+    case Refusal::kNone:
+      return "none";
+    case Refusal::kSafetyLatched:
+      return "safety_latched";
+    case Refusal::kRestarted:
+      return "restarted";
+    case Refusal::kDrivesDisabled:
+      return "drives_disabled";
+    case Refusal::kNoFeedback:
+      return "no_feedback";
+    case Refusal::kNoMesh:
+      return "no_mesh";
+    case Refusal::kNotOnSurface:
+      return "not_on_surface";
+    case Refusal::kOrientation:
+      return "orientation";
+    case Refusal::kNotTared:
+      return "not_tared";
+    case Refusal::kNotInContactMode:
+      return "not_in_contact";
+    case Refusal::kJointPosition:
+      return "joint_position";
+    case Refusal::kJointVelocity:
+      return "joint_velocity";
+    case Refusal::kJointAcceleration:
+      return "joint_acceleration";
+    case Refusal::kProbeSpeed:
+      return "probe_speed";
+    case Refusal::kSetpointRejected:
+      return "setpoint_rejected";
+    case Refusal::kResetRefused:
+      return "reset_refused";
+    case Refusal::kNotAcknowledged:
+      return "not_acknowledged";
   }
   return "unknown";
 }
@@ -38,15 +55,18 @@ std::string number(double value) {
 std::string reason(const CommandResult& r) {
   const std::string joint = "q" + std::to_string(r.index + 1);
   switch (r.refusal) {
-    case Refusal::kNone: return "";
+    case Refusal::kNone:
+      return "";
     case Refusal::kSafetyLatched:
       return "a safety stop is latched (state " + number(r.value) + "): send reset first";
     case Refusal::kRestarted:
       return "state = restarted: the controller has (re)started, send reset before any motion";
     case Refusal::kDrivesDisabled:
       return "drives = disabled: the drives are not in Operation Enabled, send reset";
-    case Refusal::kNoFeedback: return "joints = no feedback: no complete joint feedback yet";
-    case Refusal::kNoMesh: return "mesh = none: no surface model has been ingested";
+    case Refusal::kNoFeedback:
+      return "joints = no feedback: no complete joint feedback yet";
+    case Refusal::kNoMesh:
+      return "mesh = none: no surface model has been ingested";
     case Refusal::kNotOnSurface:
       return "surface point = invalid: the probe is not over the charted surface";
     case Refusal::kOrientation:

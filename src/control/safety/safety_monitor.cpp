@@ -80,9 +80,9 @@ JointVector clampToLimits(const JointVector& tau, const JointVector& limit) {
 
 const char* toString(Watch watch) {
   static constexpr const char* kNames[] = {
-      "contact_force_warn", "contact_force", "total_force", "probe_speed", "joint_position",
-      "joint_velocity",     "joint_torque",  "workspace",   "keep_out",    "penetration",
-      "orientation",        "joints_age",    "joint_lost",  "ft_age",      "mesh_age",
+      "contact_force_warn", "contact_force", "total_force", "probe_speed",  "joint_position",
+      "joint_velocity",     "joint_torque",  "workspace",   "keep_out",     "penetration",
+      "orientation",        "joints_age",    "joint_lost",  "ft_age",       "mesh_age",
       "command_age",        "overrun",       "non_finite",  "ft_saturated", "operator_stop",
       "drive_disabled",     "reset"};
   static_assert(sizeof(kNames) / sizeof(kNames[0]) == kWatchCount + 1);
@@ -304,7 +304,8 @@ SafetyState safetyStep(const SafetyModel& model, SafetyData& data, const SafetyI
   // An input never received (stamp 0) is as old as the monitor: a sensor that never answers
   // trips too, one age limit after the monitor's first cycle.
   const auto since_start = [&](double stamp) { return stamp > 0.0 ? stamp : data.start_time_s; };
-  if (input.ft_expected || input.ft_valid) age(Watch::kFtAge, since_start(input.stamps.ft_s), ages.ft);
+  if (input.ft_expected || input.ft_valid)
+    age(Watch::kFtAge, since_start(input.stamps.ft_s), ages.ft);
   // The surface and the operator's supervision matter while the probe is driven on the surface:
   // a hold or a gravity mode needs neither a fresh mesh nor a live client.
   if (input.surface_mode) {

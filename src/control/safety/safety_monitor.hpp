@@ -74,10 +74,10 @@ struct SafetyInput {
   Vector3 force = Vector3::Zero();  // measured contact force on the probe, base frame, N
   // The surface query at the TCP (nullptr or !valid when there is no mesh).
   const surface::SurfacePoint* surface_point = nullptr;
-  bool surface_mode = false;  // the controller is in surface impedance (orientation, mesh age)
-  InputStamps stamps;  // command_s and mesh_s are watched in surface mode only
-  bool overrun = false;  // the previous cycle missed its deadline
-  bool operator_stop = false;  // the operator asked for a stop: category 1, latched until reset
+  bool surface_mode = false;    // the controller is in surface impedance (orientation, mesh age)
+  InputStamps stamps;           // command_s and mesh_s are watched in surface mode only
+  bool overrun = false;         // the previous cycle missed its deadline
+  bool operator_stop = false;   // the operator asked for a stop: category 1, latched until reset
   bool drive_disabled = false;  // a drive left Operation Enabled while torque was commanded
   // Optional: forwardKinematics and computeGravity of the same robot model, done this cycle
   // (controller::updateKinematics does both). Used only if its q equals q.
@@ -102,7 +102,7 @@ struct SafetyData {
   Watch cause = Watch::kReset;             // the watch that latched the current state
   std::array<bool, kWatchCount> active{};  // for recording rising edges only
   int consecutive_overruns = 0;
-  bool started = false;  // the first cycle has run
+  bool started = false;       // the first cycle has run
   double start_time_s = 0.0;  // its time: inputs never received are aged from here
   double stop1_start_s = 0.0;
   Vector3 retreat_target = Vector3::Zero();

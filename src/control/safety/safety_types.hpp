@@ -22,12 +22,12 @@ enum class Watch : std::uint8_t {
   kFtAge,
   kMeshAge,
   kCommandAge,
-  kOverrun,    // more consecutive overruns than overrun_cycles_max
-  kNonFinite,  // an input is NaN/Inf
-  kFtSaturated,  // the F/T sensor reads at its range: the true force is unknown, at least that
-  kOperatorStop,  // the operator's `stop` (or SIGTERM/SIGINT): a category-1 stop, latched
+  kOverrun,        // more consecutive overruns than overrun_cycles_max
+  kNonFinite,      // an input is NaN/Inf
+  kFtSaturated,    // the F/T sensor reads at its range: the true force is unknown, at least that
+  kOperatorStop,   // the operator's `stop` (or SIGTERM/SIGINT): a category-1 stop, latched
   kDriveDisabled,  // a drive left Operation Enabled while torque was commanded (fault, quick stop)
-  kReset,      // not a watch: an explicit reset, recorded in the log
+  kReset,          // not a watch: an explicit reset, recorded in the log
 };
 inline constexpr std::size_t kWatchCount = static_cast<std::size_t>(Watch::kReset);
 

@@ -7,4 +7,4 @@ install(TARGETS ius-handeye RUNTIME DESTINATION bin COMPONENT tools)
 # ius-perception: the perception process (sim scan to mesh, PLY, shared-memory mesh channel).
 add_executable(ius-perception ius_perception_main.cpp)
 target_link_libraries(ius-perception PRIVATE ius_perception_pipeline ius_ipc ius_board
-                                             ius_geometry ius_common)
+                                             ius_geometry ius_common ius_startup_checks)

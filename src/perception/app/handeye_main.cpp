@@ -71,14 +71,14 @@ int main(int argc, char** argv) {
       ->transform(CLI::CheckedTransformer(methods, CLI::ignore_case));
   app.add_option("--grid", grid, "ArUco grid COLSxROWS, e.g. 5x4");
   app.add_option("--marker-m", sim.board.marker_size_m, "marker side in m")
-      ->check(CLI::PositiveNumber);
+      ->check(ius::cli::positiveNumber());
   app.add_option("--separation-m", sim.board.separation_m, "gap between markers in m")
-      ->check(CLI::PositiveNumber);
+      ->check(ius::cli::positiveNumber());
   app.add_option("--first-id", sim.board.first_id, "id of the first marker")
-      ->check(CLI::NonNegativeNumber);
+      ->check(ius::cli::nonNegativeNumber());
   auto* dictionary = app.add_option("--dictionary", sim.board.dictionary,
                                     "ArUco dictionary (default: the board's markers)");
-  app.add_option("--poses", sim.poses, "(sim) views to visit")->check(CLI::PositiveNumber);
+  app.add_option("--poses", sim.poses, "(sim) views to visit")->check(ius::cli::positiveNumber());
   app.add_option("--seed", sim.seed, "(sim) noise seed");
   app.add_option("--mount-error", mount_error,
                  "(sim) true mount minus the board's: dx,dy,dz,rx,ry,rz in mm and deg");

@@ -16,6 +16,7 @@
 #include <string>
 #include <thread>
 
+#include "apps/checks/startup_checks.hpp"
 #include "board/board.hpp"
 #include "common/board_path.hpp"
 #include "common/command_line.hpp"
@@ -46,19 +47,28 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--out", out, "also write the mesh as PLY here");
   app.add_option("--views", options.views.views, "camera views on the orbit")
-      ->check(CLI::PositiveNumber)
+      ->check(ius::cli::positiveNumber())
       ->capture_default_str();
   app.add_option("--voxel-mm", voxel_mm, "TSDF voxel size in mm (truncation: 4 voxels)")
-      ->check(CLI::PositiveNumber)
+      ->check(ius::cli::positiveNumber())
       ->capture_default_str();
   app.add_option("--budget", options.triangle_budget, "triangle budget of the published mesh")
-      ->check(CLI::PositiveNumber)
+      ->check(ius::cli::positiveNumber())
       ->capture_default_str();
   app.add_option("--seed", options.seed, "sensor noise seed")->capture_default_str();
   app.add_option("--mesh-shm", mesh_shm, "mesh channel (default /ius-<board>-mesh)");
   app.add_flag("--no-publish", no_publish, "do not publish the mesh");
   app.add_flag("--once", once, "exit after publishing instead of keeping the channel up");
+  bool check = false;
+  app.add_flag("--check", check, "run the start-up checks, print each, exit non-zero on a failure");
   if (const auto exit = cli::parse(app, argc, argv)) return *exit;
+  const auto checks = apps::runStartupChecks(board_dir, apps::ProcessKind::kPerception);
+  if (check) return apps::printStartupChecks(checks, stdout);
+  if (!apps::startupChecksPassed(checks)) {
+    apps::printStartupChecks(checks, stderr);
+    std::cerr << "ius-perception: refusing to start: a start-up check failed\n";
+    return 1;
+  }
   const bool publish = !no_publish;
   options.tsdf.voxel_m = voxel_mm * 1e-3;
   // Truncation follows the voxel (4 voxels), as in the default 1 mm / 4 mm.
