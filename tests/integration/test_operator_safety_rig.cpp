@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include "bus_rig.hpp"
+#include "support/alloc_counter.hpp"
 
 using namespace ius;
 using integration::BusRig;
@@ -152,4 +153,27 @@ TEST_CASE("rig: a restarted controller in contact stays latched and does not tar
     CHECK(rig.core().safetyData().state == safety::SafetyState::kNormal);
   }
   CHECK(true_force > 0.3);
+}
+
+TEST_CASE("rig: applying operator commands allocates nothing (the RT thread does it)",
+          "[operator_safety]") {
+  BusRig rig(simBoard(), BusRigOptions{});
+  REQUIRE(rig.startup());
+  rig.runFor(0.2);
+  runtime::Command move;
+  move.type = runtime::CommandType::kMoveJoints;
+  for (int i = 0; i < 7; ++i) move.joints_rad[i] = rig.state().q[i];
+  move.joints_rad[0] += 0.05;
+  move.duration_s = 2.0;
+  runtime::Command fast = move;
+  fast.duration_s = 0.001;
+  std::size_t allocations = 0;
+  apps::ApplyOutcome outcome;
+  for (const runtime::Command& c : {move, fast, command(runtime::CommandType::kContact, -0.004),
+                                    command(runtime::CommandType::kHold),
+                                    command(runtime::CommandType::kStop)}) {
+    allocations += testing::countAllocations([&] { outcome = rig.core().apply(c); });
+  }
+  CHECK(allocations == 0);
+  CHECK(outcome.result.refusal == Refusal::kNone);
 }

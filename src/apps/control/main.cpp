@@ -1,11 +1,11 @@
-// ius-control: the RT control process.
-//   ius-control [--board DIR] [--duration S] [--socket PATH] [--log PATH] [--stats PATH]
-//               [--state-shm NAME] [--mesh-shm NAME] [--no-rt]
-//               [--sim-clock NAME] [--bus-prefix P] [--io can|none]
-//   ius-control --check-rt [--board DIR]
-// Loads the board, locks memory, starts the non-RT threads (command socket, mesh ingest,
-// logger drain) and the RT thread on the board's CPU and priority, runs until SIGINT/SIGTERM or
-// --duration, then prints and exports the latency statistics.
+// ius-control: the RT control process (ius-control --help lists the options).
+//   ius-control [--board DIR] [--socket PATH] [--sim-clock NAME] [--no-rt] ...
+//   ius-control --check [--board DIR]
+// Runs the start-up checks (any FAIL refuses the start), locks memory, brings the buses up with
+// the drives disabled, starts the non-RT threads (command socket, mesh ingest, logger drain) and
+// the RT thread on the board's CPU and priority. The controller starts latched `restarted`: the
+// operator's reset enables the drives (docs/safety-concept.md). A signal or the end of --duration
+// runs the category-1 stop before the loop ends; then the statistics are printed and exported.
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
