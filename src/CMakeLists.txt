@@ -9,6 +9,7 @@ set(IUS_MODULES
     control/controller
     control/safety
     control/runtime
+    control/core
     drivers/can
     drivers/canopen
     drivers/ft

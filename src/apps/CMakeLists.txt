@@ -8,10 +8,10 @@ ius_add_library(ius_startup_checks
 # ius-control's RT cycle (ControlLoop), its control work (ControlCore: controller, safety,
 # setpoints, surface) and its robot I/O over CAN, as a library the integration tests link too.
 ius_add_library(ius_control_app
-  SOURCES control/control_loop.cpp control/mesh_ingest.cpp control/control_core.cpp
+  SOURCES control/control_loop.cpp control/mesh_ingest.cpp
           control/can_robot_io.cpp control/shared_clock_trigger.cpp control/mesh_distance.cpp
           control/surface_swap.cpp control/ft_tare_store.cpp
-  PUBLIC_LIBS ius_runtime ius_ipc ius_board ius_geometry ius_controller ius_safety ius_surface
+  PUBLIC_LIBS ius_control_core ius_runtime ius_ipc ius_board ius_geometry ius_controller ius_safety ius_surface
               ius_model ius_canopen ius_ft ius_can)
 add_executable(ius-control control/main.cpp)
 target_link_libraries(ius-control PRIVATE ius_control_app ius_common ius_startup_checks)

@@ -60,14 +60,14 @@ void BusRig::restartControl() {
   io_options.bus_prefix = prefix_;
   io_options.fault_spec = options_.control_faults;
   io_ = std::make_unique<apps::CanRobotIo>(board_, io_options);
-  core_ = std::make_unique<apps::ControlCore>(board_, &slot_);
-  output_ = apps::CoreOutput{};
+  core_ = std::make_unique<core::ControlCore>(board_, &slot_);
+  output_ = core::CoreOutput{};
   deferred_ready_ = false;
 }
 
 runtime::CommandResult BusRig::command(runtime::Command command) {
   command.sequence = ++sequence_;
-  const apps::ApplyOutcome outcome = core_->apply(command);
+  const core::ApplyOutcome outcome = core_->apply(command);
   if (!outcome.pending) return outcome.result;
   for (int c = 0; c < 2000 && !deferred_ready_; ++c) cycle();
   deferred_ready_ = false;
@@ -113,7 +113,7 @@ bool BusRig::startup(int max_ms, bool reset) {
 void BusRig::controlSide() {
   const bool ok = io_->read(state_);
   // The same input as ControlLoop builds (the I/O's clock is the rig's shared clock).
-  apps::CoreInput in = apps::coreInputFromIo(*io_, state_, ok, cycle_);
+  core::CoreInput in = core::coreInputFromIo(*io_, state_, ok, cycle_);
   if (client_alive_) command_stamp_s_ = in.time_s;
   in.command_stamp_s = command_stamp_s_;
   core_->step(in, output_);

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "apps/control/can_robot_io.hpp"
-#include "apps/control/control_core.hpp"
+#include "control/core/control_core.hpp"
 #include "board/board.hpp"
 #include "control/runtime/command_result.hpp"
 #include "control/surface/surface_slot.hpp"
@@ -45,8 +45,8 @@ class BusRig {
   const board::Board& board() const { return board_; }
   sim::BusSimulator& sim() { return *sim_; }
   apps::CanRobotIo& io() { return *io_; }
-  apps::ControlCore& core() { return *core_; }
-  const apps::CoreOutput& output() const { return output_; }
+  core::ControlCore& core() { return *core_; }
+  const core::CoreOutput& output() const { return output_; }
   const ipc::RobotStateSample& state() const { return state_; }
   std::int64_t cycles() const { return cycle_; }
   double timeS() const { return static_cast<double>(clock_.nowNs()) * 1e-9; }
@@ -68,9 +68,9 @@ class BusRig {
   std::unique_ptr<sim::BusSimulator> sim_;
   std::unique_ptr<apps::CanRobotIo> io_;
   surface::SurfaceSlot slot_;
-  std::unique_ptr<apps::ControlCore> core_;
+  std::unique_ptr<core::ControlCore> core_;
   ipc::RobotStateSample state_;
-  apps::CoreOutput output_;
+  core::CoreOutput output_;
   std::int64_t period_ns_ = 1000000;
   std::int64_t cycle_ = 0;
   std::uint64_t sequence_ = 0;

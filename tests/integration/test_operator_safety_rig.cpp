@@ -107,7 +107,7 @@ TEST_CASE("rig: a restarted controller in contact stays latched and does not tar
   BusRig rig(simBoard(), BusRigOptions{});
   holdThenContact(rig);
   const double true_force = rig.sim().plant().state().contact.force.norm();
-  CHECK(rig.core().tare() == apps::TareState::kVerified);
+  CHECK(rig.core().tare() == core::TareState::kVerified);
   const ft::Wrench verified_tare = rig.io().ftDriver()->tareOffset();
 
   for (const bool stored : {false, true}) {
@@ -136,19 +136,19 @@ TEST_CASE("rig: a restarted controller in contact stays latched and does not tar
     rig.runFor(0.5);
     CHECK(rig.io().drivesEnabled());
     // The probe is in the tissue: no tare is verified here, so surface commands wait for one.
-    CHECK(rig.core().tare() != apps::TareState::kVerified);
+    CHECK(rig.core().tare() != core::TareState::kVerified);
     CHECK(rig.command(command(runtime::CommandType::kContact, -0.004)).refusal ==
           Refusal::kNotTared);
     const double force_read = rig.normalForce();
     std::printf("restart in contact (%s): tare %s, force read %.3f N, true %.3f N\n",
-                stored ? "stored tare" : "no stored tare", apps::toString(rig.core().tare()),
+                stored ? "stored tare" : "no stored tare", core::toString(rig.core().tare()),
                 force_read, rig.sim().plant().state().contact.force.norm());
     if (stored) {
       // The stored tare, taken out of contact, reads the contact force as it is.
-      CHECK(rig.core().tare() == apps::TareState::kStored);
+      CHECK(rig.core().tare() == core::TareState::kStored);
       CHECK(force_read == Approx(rig.sim().plant().state().contact.force.norm()).margin(0.1));
     } else {
-      CHECK(rig.core().tare() == apps::TareState::kProvisional);
+      CHECK(rig.core().tare() == core::TareState::kProvisional);
     }
     CHECK(rig.core().safetyData().state == safety::SafetyState::kNormal);
   }
@@ -168,7 +168,7 @@ TEST_CASE("rig: applying operator commands allocates nothing (the RT thread does
   runtime::Command fast = move;
   fast.duration_s = 0.001;
   std::size_t allocations = 0;
-  apps::ApplyOutcome outcome;
+  core::ApplyOutcome outcome;
   for (const runtime::Command& c : {move, fast, command(runtime::CommandType::kContact, -0.004),
                                     command(runtime::CommandType::kHold),
                                     command(runtime::CommandType::kStop)}) {

@@ -15,8 +15,8 @@
 #include <string>
 #include <vector>
 
-#include "apps/control/control_loop.hpp"
 #include "board/board.hpp"
+#include "control/core/robot_io.hpp"
 #include "drivers/can/clock.hpp"
 #include "drivers/can/fault_injecting_port.hpp"
 #include "drivers/canopen/bus_schedule.hpp"
@@ -32,7 +32,7 @@ struct CanRobotIoOptions {
   double load_limit_pct = 70.0;
 };
 
-class CanRobotIo final : public RobotIo {
+class CanRobotIo final : public core::RobotIo {
  public:
   // Opens the ports and checks the schedule: throws canopen::BusOverloadError with the figures,
   // std::runtime_error for a port, std::invalid_argument for a bad config.

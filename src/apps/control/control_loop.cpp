@@ -1,6 +1,5 @@
 #include "apps/control/control_loop.hpp"
 
-#include "apps/control/control_core.hpp"
 
 namespace ius::apps {
 

@@ -18,7 +18,6 @@
 
 #include "apps/checks/startup_checks.hpp"
 #include "apps/control/can_robot_io.hpp"
-#include "apps/control/control_core.hpp"
 #include "apps/control/control_loop.hpp"
 #include "apps/control/ft_tare_store.hpp"
 #include "apps/control/mesh_distance.hpp"
@@ -119,7 +118,7 @@ std::string describeStatus(const ius::apps::ControlLoopStatus& s) {
          " safety=" + safety::toString(state) +
          " drives=" + (s.drives_enabled.load() ? "enabled" : "disabled") +
          " torque=" + (s.torque_on.load() ? "on" : "off") +
-         " tare=" + apps::toString(static_cast<apps::TareState>(s.tare.load())) +
+         " tare=" + core::toString(static_cast<core::TareState>(s.tare.load())) +
          " force=" + std::to_string(s.normal_force_n.load());
 }
 
@@ -318,7 +317,7 @@ int run(const Options& options, const ius::board::Board& board) {
       // A verified tare (out of contact) is kept for the next start.
       const std::uint64_t tares = loop.status().tares.load(std::memory_order_acquire);
       if (can_io && can_io->ftDriver() && tares != tares_stored &&
-          loop.status().tare.load() == static_cast<std::uint32_t>(TareState::kVerified)) {
+          loop.status().tare.load() == static_cast<std::uint32_t>(core::TareState::kVerified)) {
         tares_stored = tares;
         const std::string error =
             saveStoredTare(options.tare_file, can_io->ftDriver()->tareOffset());

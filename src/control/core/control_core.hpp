@@ -33,7 +33,7 @@
 #include "drivers/ft/tool_gravity.hpp"
 #include "ipc/robot_state_channel.hpp"
 
-namespace ius::apps {
+namespace ius::core {
 
 struct CoreInput {
   std::int64_t cycle = 0;
@@ -51,7 +51,7 @@ struct CoreInput {
   bool overrun = false;          // the previous cycle missed its budget
 };
 
-class RobotIo;
+class RobotIo;  // control/core/robot_io.hpp
 
 // The cycle's input from what `io` just read into `state` (read() returned joints_ok): times
 // and stamps on the I/O's clock. The caller sets `overrun` and `command_stamp_s`. RT-safe.
@@ -170,4 +170,4 @@ class ControlCore {
   std::uint64_t rejected_ = 0;
 };
 
-}  // namespace ius::apps
+}  // namespace ius::core

@@ -1,12 +1,12 @@
-#include "apps/control/control_core.hpp"
+#include "control/core/control_core.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "apps/control/control_loop.hpp"
+#include "control/core/robot_io.hpp"
 #include "control/model/model_builder.hpp"
 
-namespace ius::apps {
+namespace ius::core {
 
 using runtime::CommandResult;
 using runtime::CommandType;
@@ -430,4 +430,4 @@ void ControlCore::step(const CoreInput& input, CoreOutput& output) noexcept {
   output.in_contact = point_.valid && so.normal_force > 0.1;
 }
 
-}  // namespace ius::apps
+}  // namespace ius::core
