@@ -23,6 +23,30 @@ if(IUS_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
   add_compile_definitions(IUS_SANITIZE=1)
 endif()
+# ThreadSanitizer build (make test-tsan): the threaded tests only (IPC, runtime, command socket,
+# mesh ingest). TSan does not model std::atomic_thread_fence (GCC warns with -Wtsan); the seqlock's
+# fences order relaxed atomics only, so nothing TSan checks depends on them.
+option(IUS_TSAN "Build with ThreadSanitizer" OFF)
+if(IUS_TSAN)
+  if(IUS_SANITIZE)
+    message(FATAL_ERROR "IUS_TSAN and IUS_SANITIZE cannot be combined")
+  endif()
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -Wno-tsan -Wno-maybe-uninitialized)
+  add_link_options(-fsanitize=thread)
+  add_compile_definitions(IUS_TSAN=1)
+endif()
+# libFuzzer targets (make fuzz): a separate clang build, never part of the default one.
+option(IUS_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only)" OFF)
+if(IUS_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "IUS_FUZZ needs clang (CXX=clang++-14): libFuzzer is part of clang")
+  endif()
+  # Every library gets the coverage instrumentation; only the fuzz mains link libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(IUS_FUZZ=1)
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(IusTargets)
@@ -42,4 +66,7 @@ include(Catch)
 add_subdirectory(src)
 add_subdirectory(tests)
 add_subdirectory(tools)
+if(IUS_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 include(Packaging)

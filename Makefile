@@ -1,11 +1,14 @@
 # Thin wrapper over CMake. `make` builds Release -O2 (no -march=native: the binaries deploy).
 BUILD_DIR   ?= build
 ASAN_DIR    ?= build-asan
+TSAN_DIR    ?= build-tsan
+FUZZ_DIR    ?= build-fuzz
+FUZZ_SECONDS ?= 60
 BOARD       ?= boards/sim
 JOBS        ?= $(shell nproc)
 CMAKE_GEN   ?= -G Ninja
 
-.PHONY: all build deps test test-release test-asan bench demo format package clean
+.PHONY: all build deps test test-release test-asan test-tsan fuzz bench demo format package clean
 
 all: build
 
@@ -36,6 +39,32 @@ test-asan: $(ASAN_DIR)/build.ninja
 	  ctest --test-dir $(ASAN_DIR) -j $(JOBS) --output-on-failure -LE '^(no_sanitizer|integration)$$'
 # The closed-loop integration suites (label `integration`) simulate seconds of MuJoCo plant per
 # case; instrumented they take over 400 s, so they run in the Release pass only.
+
+# ThreadSanitizer pass over the threaded code only: IPC (seqlock, mesh channel), runtime (SPSC ring,
+# logger, cycle trigger, command parser), the command socket and mesh ingest (in-process and in
+# ius-control). Only those test folders are configured and only their targets built.
+TSAN_TESTS = test_ipc test_runtime test_command_socket test_mesh_distance test_mesh_ingest \
+             test_mesh_ingest_process
+$(TSAN_DIR)/build.ninja:
+	cmake -S . -B $(TSAN_DIR) $(CMAKE_GEN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DIUS_TSAN=ON -DIUS_BUILD_TOOLS=OFF \
+	  -DIUS_ONLY_TESTS="ipc;runtime;apps" \
+	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG"
+
+test-tsan: $(TSAN_DIR)/build.ninja
+	cmake --build $(TSAN_DIR) -j $(JOBS) --target $(TSAN_TESTS)
+	TSAN_OPTIONS=second_deadlock_stack=1:exitcode=66 \
+	  ctest --test-dir $(TSAN_DIR) -j $(JOBS) --output-on-failure -LE '^(no_sanitizer|integration|ci)$$'
+
+# libFuzzer targets (tests/fuzz), built with clang in their own dir; each runs FUZZ_SECONDS on its
+# corpus (tests/fuzz/corpus/<target>) and prints fuzz_<target>_execs N and fuzz_<target>_crashes N.
+$(FUZZ_DIR)/build.ninja:
+	CC=clang-14 CXX=clang++-14 cmake -S . -B $(FUZZ_DIR) $(CMAKE_GEN) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DIUS_FUZZ=ON -DIUS_BUILD_TOOLS=OFF -DIUS_ONLY_TESTS=none \
+	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g"
+
+fuzz: deps $(FUZZ_DIR)/build.ninja
+	cmake --build $(FUZZ_DIR) -j $(JOBS) --target ius_fuzz_targets
+	tools/fuzz/run-fuzzers $(FUZZ_DIR)/tests/fuzz tests/fuzz/corpus $(FUZZ_SECONDS)
 
 bench: deps build
 	$(BUILD_DIR)/tools/bench/ius-bench --board $(BOARD)

@@ -8,6 +8,12 @@ ius_add_test(test_bus_lockstep
   LIBS ius_bus_sim ius_control_app ius_plant ius_board
   LABELS integration)
 
+# Its own executable: the seccomp-guarded RT thread is parked until the process exits.
+ius_add_test(test_rt_cycle_proof
+  SOURCES test_rt_cycle_proof.cpp
+  LIBS ius_bus_sim ius_control_app ius_plant ius_board ius_syscall_guard
+  LABELS integration)
+
 ius_add_test(test_operator_safety_rig
   SOURCES bus_rig.cpp test_operator_safety_rig.cpp
   LIBS ius_bus_sim ius_control_app ius_plant ius_board

@@ -1,5 +1,8 @@
-// Issue 3 item 8: the controller, the setpoints and the safety monitor in closed loop with the
-// MuJoCo plant and the Winkler tissue, on the plane, the sphere cap and the brain dome.
+// Issue 3 item 8: the control core ius-control runs (ControlCore::step: setpoints, impedance
+// controller, F/T tare and compensation, safety monitor) in closed loop with the MuJoCo plant and
+// the Winkler tissue, on the plane, the sphere cap and the brain dome; the operator's commands go
+// through ControlCore::apply. Each rig starts as ius-control does, latched `restarted`, and is
+// brought up by a reset with the F/T tared out of contact.
 //
 #include <algorithm>
 #include <cmath>
@@ -12,6 +15,7 @@
 using ius::procedure::ClosedLoopRig;
 using ius::procedure::Phantom;
 using ius::procedure::RigOptions;
+using ius::runtime::Refusal;
 using ius::sim::TraceRow;
 
 namespace {
@@ -60,6 +64,12 @@ RigOptions rigOptions(Phantom phantom, double start_height_m) {
   return options;
 }
 
+// A command the rig must apply (its refusal named on failure).
+void requireApplied(const ius::runtime::CommandResult& result) {
+  INFO(ius::runtime::describeCommandResult(result));
+  REQUIRE(result.refusal == Refusal::kNone);
+}
+
 bool safetyIntervened(const std::vector<TraceRow>& trace) {
   return std::any_of(trace.begin(), trace.end(), [](const TraceRow& r) { return r.status != 0; });
 }
@@ -68,7 +78,7 @@ bool safetyIntervened(const std::vector<TraceRow>& trace) {
 void approachAndHold(Phantom phantom) {
   ClosedLoopRig rig(rigOptions(phantom, 0.005));
   const double d_hold = -0.004;
-  REQUIRE(rig.setpoints().pushDepth(d_hold) == ius::controller::PushResult::kOk);
+  requireApplied(rig.contact(d_hold));
   runUntilIdle(rig, 1.0, 4.0);
   const auto& trace = rig.loop().trace();
   REQUIRE(trace.size() > 2000);
@@ -118,21 +128,22 @@ struct ScanFigures {
   bool safety_intervened = false;
 };
 
-// (c): contact at d_d = -1 mm, then a raster of two 20 mm lines 4 mm apart at 10 mm/s.
+// (c): contact at d_d = -1 mm, then a raster of two 20 mm lines 4 mm apart at 10 mm/s. The
+// probe starts 5 mm above the surface: the core tares the F/T only more than 3 mm clear of it.
 ScanFigures rasterScan(Phantom phantom) {
-  ClosedLoopRig rig(rigOptions(phantom, 0.003));
-  REQUIRE(rig.setpoints().pushDepth(-0.001) == ius::controller::PushResult::kOk);
+  ClosedLoopRig rig(rigOptions(phantom, 0.005));
+  requireApplied(rig.contact(-0.001));
   runUntilIdle(rig, 0.5, 3.0);
   rig.loop().clearTrace();
 
-  ius::controller::RasterSpec raster;
-  raster.start = rig.start().head<2>();
-  raster.direction_rad = 0.0;
-  raster.line_length_m = 0.02;
-  raster.line_spacing_m = 0.004;
-  raster.line_count = 2;
+  ius::runtime::RasterPattern raster;  // along s1, the second line 4 mm over in s2
+  raster.s1_start_m = rig.start()[0];
+  raster.s2_start_m = rig.start()[1];
+  raster.length_m = 0.02;
+  raster.width_m = 0.004;
+  raster.spacing_m = 0.004;
   raster.speed_m_s = 0.01;
-  REQUIRE(rig.setpoints().pushRaster(raster) == ius::controller::PushResult::kOk);
+  requireApplied(rig.raster(raster));
   runUntilIdle(rig, 0.0, 8.0);
   const auto& trace = rig.loop().trace();
   REQUIRE(trace.size() > 1000);
@@ -176,15 +187,15 @@ void checkScan(const ScanFigures& f) {
 // penetration limit fires first, at ~2.7 N. This case tests the force watch, so the tissue is
 // set to the stiff end of 10 wt% gelatine (500 N/m over the face).
 void pushPastForceLimit(Phantom phantom) {
-  RigOptions options = rigOptions(phantom, 0.003);
+  RigOptions options = rigOptions(phantom, 0.005);  // tared more than 3 mm clear
   options.adjust_board = [](ius::board::Board& board) {
     board.plant->tissue.winkler_modulus_n_per_m3 = 500.0 / (0.040 * 0.012);
   };
   ClosedLoopRig rig(options);
   const double limit = rig.board().limits.force.contact_limit_n;
-  REQUIRE(rig.setpoints().pushDepth(-0.004) == ius::controller::PushResult::kOk);
+  requireApplied(rig.contact(-0.004));
   runUntilIdle(rig, 0.3, 3.0);
-  REQUIRE(rig.setpoints().pushDepth(-0.04) == ius::controller::PushResult::kOk);
+  requireApplied(rig.contact(-0.04));
   const int retreat = static_cast<int>(ius::safety::SafetyState::kRetreat);
   rig.loop().runFor(8.0, [&](const TraceRow& row) { return row.status == retreat; });
   rig.loop().runFor(0.5);  // the retreat itself
@@ -209,6 +220,34 @@ void pushPastForceLimit(Phantom phantom) {
 }
 
 }  // namespace
+
+TEST_CASE("The rig starts latched restarted and a reset with an out-of-contact tare brings it up",
+          "[closed_loop]") {
+  RigOptions options = rigOptions(Phantom::kPlane, 0.005);
+  options.bring_up = false;
+  ClosedLoopRig rig(options);
+  // As ius-control after a start: drives disabled, brakes on, every motion refused.
+  CHECK(rig.core().restarted());
+  CHECK(rig.contact(-0.001).refusal == Refusal::kRestarted);
+  rig.loop().runFor(0.1);
+  CHECK(rig.plant().brakesEngaged());
+  CHECK(rig.loop().trace().back().tau == ius::sim::JointVector::Zero());
+
+  rig.bringUp();
+  CHECK_FALSE(rig.core().restarted());
+  CHECK(rig.core().tare() == ius::core::TareState::kVerified);
+  CHECK(rig.output().torque_enabled);
+  CHECK(rig.io().drivesEnabled());
+  CHECK(rig.bringUpCycles() < 10);  // the reset, the enable, the tare at rest
+  rig.loop().runFor(0.2);
+  CHECK_FALSE(rig.plant().brakesEngaged());
+  CHECK_FALSE(safetyIntervened(rig.loop().trace()));
+  // The tare took the probe's weight and the sensor's zero out of the reading, as the ATI
+  // driver's tare does: what is left out of contact is the sensor noise (0.02 N).
+  CHECK(rig.io().tareOffset().head<3>().norm() > 1.0);
+  CHECK(std::abs(rig.output().normal_force_n) < 0.1);
+  CHECK(rig.loop().trace().back().force.norm() == 0.0);
+}
 
 TEST_CASE("(a, b) Plane: approach, contact by ramping d_d, hold at the series stiffness",
           "[closed_loop]") {

@@ -7,6 +7,10 @@ target_include_directories(ius_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.
 add_library(ius_alloc_counter STATIC alloc_counter.cpp)
 target_include_directories(ius_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 
+# A seccomp filter on one thread: which system calls the RT cycle makes.
+add_library(ius_syscall_guard STATIC syscall_guard.cpp)
+target_include_directories(ius_syscall_guard PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+
 # KDL (orocos-kdl + kdl_parser) built from the same URDF and board: the reference the model is
 # checked and benchmarked against.
 # kdl_parser's pkg-config file pulls ROS packages Debian does not ship .pc files for; link directly.

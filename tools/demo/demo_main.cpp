@@ -1,8 +1,9 @@
 // ius-demo: the most complete closed loop the project has, on the simulated board.
-// The real RT parts (surface query, setpoints, surface impedance controller, safety monitor)
-// close the loop over the MuJoCo plant with Winkler tissue, in lockstep at the board's rate:
-// contact by ramping d_d, hold, then a short raster at 10 mm/s, on the plane and on the
-// brain-like dome. It prints the figures the control-core issue asks for.
+// ius-control's control core (ControlCore::step: surface query, setpoints, surface impedance
+// controller, F/T tare and compensation, safety monitor) closes the loop over the MuJoCo plant
+// with Winkler tissue, in lockstep at the board's rate: reset, contact by ramping d_d, hold,
+// then a short raster at 10 mm/s, on the plane and on the brain-like dome. It prints the
+// figures the control-core issue asks for.
 // Then the same system as deployed: ius-sim and ius-control as separate processes over the
 // virtual CAN buses, lockstep on the simulated clock; hold, then contact on the dome.
 //   ius-demo [--board DIR] [--bin-dir DIR] [--depth-mm MM]
@@ -17,6 +18,7 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -77,14 +79,21 @@ void runUntilIdle(ClosedLoopRig& rig, double settle_s, double limit_s) {
   loop.runFor(settle_s);
 }
 
+// A command the procedure needs applied: a refusal ends the demo naming it.
+void requireApplied(const ius::runtime::CommandResult& result) {
+  if (result.refusal != ius::runtime::Refusal::kNone) {
+    throw std::runtime_error("in-process rig: " + ius::runtime::describeCommandResult(result));
+  }
+}
+
 Figures contactAndScan(Phantom phantom, const std::string& board_dir, double depth_m) {
   RigOptions options;
   options.phantom = phantom;
-  options.start_height_m = 0.003;
+  options.start_height_m = 0.005;  // the F/T is tared only more than 3 mm clear of the surface
   options.board_dir = board_dir;
-  ClosedLoopRig rig(options);
+  ClosedLoopRig rig(options);  // latched `restarted`, then reset and tared, as ius-control
   Figures figures;
-  rig.setpoints().pushDepth(-depth_m);
+  requireApplied(rig.contact(-depth_m));
   runUntilIdle(rig, 0.5, 3.0);
   for (const auto& row : rig.loop().trace()) figures.safety_events += row.status != 0;
   const auto& hold = rig.loop().trace();
@@ -93,13 +102,14 @@ Figures contactAndScan(Phantom phantom, const std::string& board_dir, double dep
   }
   rig.loop().clearTrace();
 
-  ius::controller::RasterSpec raster;
-  raster.start = rig.start().head<2>();
-  raster.line_length_m = 0.02;
-  raster.line_spacing_m = 0.004;
-  raster.line_count = 2;
+  ius::runtime::RasterPattern raster;  // two lines along s1, 4 mm apart
+  raster.s1_start_m = rig.start()[0];
+  raster.s2_start_m = rig.start()[1];
+  raster.length_m = 0.02;
+  raster.width_m = 0.004;
+  raster.spacing_m = 0.004;
   raster.speed_m_s = 0.01;
-  rig.setpoints().pushRaster(raster);
+  requireApplied(rig.raster(raster));
   runUntilIdle(rig, 0.0, 8.0);
   const auto& trace = rig.loop().trace();
   double sum_d = 0.0, sum_a = 0.0, sum_eq = 0.0;

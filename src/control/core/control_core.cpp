@@ -353,13 +353,12 @@ void ControlCore::step(const CoreInput& input, CoreOutput& output) noexcept {
   in.qdot = qdot_;
   const bool surface_mode = isSurfaceMode(mode_);
   if (surface_mode) {
-    controller::Setpoint setpoint;
-    setpoints_.step(controller_model_.period_s, setpoint);
+    setpoints_.step(controller_model_.period_s, setpoint_);
     in.mode = controller::ControlMode::kSurfaceImpedance;
     in.surface_point = &point_;
-    in.surface.position = setpoint.position.head<3>();
-    in.surface.velocity = setpoint.velocity.head<3>();
-    in.surface.psi = setpoint.position[3];
+    in.surface.position = setpoint_.position.head<3>();
+    in.surface.velocity = setpoint_.velocity.head<3>();
+    in.surface.psi = setpoint_.position[3];
   } else if (mode_ == CommandType::kGravity) {
     in.mode = controller::ControlMode::kGravityCompensation;
   } else {

@@ -113,6 +113,13 @@ class ControlCore {
   const model::JointVector& jointTarget() const { return joint_target_; }
   std::uint64_t rejectedCommands() const { return rejected_; }
 
+  // Read-only views for the in-process rigs that close the loop over a plant (the closed-loop
+  // rig, the harness) and for their traces; the RT loop does not need them.
+  const controller::ControllerModel& controllerModel() const { return controller_model_; }
+  const controller::SetpointGenerator& setpoints() const { return setpoints_; }
+  // rho_d (s1, s2, d, psi) with its derivatives, as the last surface-mode cycle stepped it.
+  const controller::Setpoint& setpoint() const { return setpoint_; }
+
  private:
   bool startSurfaceMode() noexcept;  // resets the setpoints to the probe's own rho
   runtime::CommandResult checkMotionAllowed(const runtime::Command& command) const noexcept;
@@ -129,6 +136,7 @@ class ControlCore {
   safety::SafetyModel safety_model_;
   safety::SafetyData safety_data_;
   controller::SetpointGenerator setpoints_;
+  controller::Setpoint setpoint_;  // the last one stepped (setpoint())
   surface::SurfaceSlot* slot_;
   const surface::SurfaceModel* surface_ = nullptr;
   surface::QueryScratch scratch_;

@@ -31,7 +31,7 @@ void AtiFtEmulator::reply() {
   std::uint16_t status = 0;
   for (int i = 0; i < 6; ++i) {
     const double per = i < 3 ? config_.counts_per_force : config_.counts_per_torque;
-    const double value = std::nearbyint(load_[i] * per) - bias_[i];
+    const double value = std::nearbyint((load_[i] + offset_[i]) * per) - bias_[i];
     if (value >= INT16_MAX || value <= INT16_MIN) status |= ft::kStatusSaturated;
     counts[i] =
         static_cast<std::int16_t>(std::max<double>(INT16_MIN, std::min<double>(INT16_MAX, value)));

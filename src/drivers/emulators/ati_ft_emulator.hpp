@@ -23,6 +23,10 @@ class AtiFtEmulator {
   void setLoad(const std::array<double, 6>& wrench) { load_ = wrench; }
   void setSilent(bool silent) { silent_ = silent; }
   void setFrozenCounter(bool frozen) { frozen_ = frozen; }  // a stuck sensor repeats its counter
+  // Sensor faults (the safety-limit harness): added to the load before it is digitised, so the
+  // driver sees a spike, a drift, a bias jump or (past the range) a saturated reading.
+  void setLoadOffset(const std::array<double, 6>& offset) { offset_ = offset; }
+  const std::array<double, 6>& loadOffset() const { return offset_; }
   std::uint16_t sampleCounter() const { return counter_; }
   std::uint64_t requestsServed() const { return served_; }
 
@@ -32,6 +36,7 @@ class AtiFtEmulator {
   can::Port& port_;
   FtEmulatorConfig config_;
   std::array<double, 6> load_{};
+  std::array<double, 6> offset_{};
   std::array<std::int32_t, 6> bias_{};
   std::uint16_t counter_ = 0;
   std::uint64_t served_ = 0;

@@ -117,7 +117,8 @@ void Cia402DriveEmulator::powerCycle(std::int64_t now_ns) {
 
 void Cia402DriveEmulator::setFeedback(std::int32_t position, std::int32_t velocity,
                                       std::int16_t torque) {
-  set(kPositionActual, 0, static_cast<std::uint32_t>(position));
+  if (feedback_frozen_) return;
+  set(kPositionActual, 0, static_cast<std::uint32_t>(position + position_offset_));
   set(kVelocityActual, 0, static_cast<std::uint32_t>(velocity));
   set(kTorqueActual, 0, static_cast<std::uint16_t>(torque));
 }
@@ -390,7 +391,7 @@ void Cia402DriveEmulator::sendTpdo(int pdo) {
   const auto comm = static_cast<std::uint16_t>(kTpdoComm + pdo),
              map = static_cast<std::uint16_t>(kTpdoMap + pdo);
   const std::uint32_t cob = get(comm, 1);
-  if (cob & kPdoDisabledBit) return;
+  if (cob & kPdoDisabledBit || pdo_silent_) return;
   const std::uint32_t type = get(comm, 2);
   if (type == 0 || type > 240 || syncs_ % type != 0) return;
   std::uint8_t data[64] = {};

@@ -72,6 +72,12 @@ class Cia402DriveEmulator {
   void abortNextAccess(std::uint16_t index, std::uint8_t sub, std::uint32_t code);  // one SDO abort
   void setSilent(bool silent) { silent_ = silent; }  // sends nothing (a dead node)
   void powerCycle(std::int64_t now_ns);              // reboot: boot-up, pre-operational
+  // Encoder faults (the safety-limit harness): the reported position is offset by
+  // `counts` (a jump), or frozen at its last value (stuck), or the TPDOs stop while heartbeat
+  // and SDO go on (stale feedback).
+  void setPositionOffset(std::int32_t counts) { position_offset_ = counts; }
+  void setFeedbackFrozen(bool frozen) { feedback_frozen_ = frozen; }
+  void setPdoSilent(bool silent) { pdo_silent_ = silent; }
 
   std::uint64_t syncsSeen() const { return syncs_; }
   std::uint64_t rpdosApplied() const { return rpdos_; }
@@ -122,6 +128,9 @@ class Cia402DriveEmulator {
   std::array<std::uint8_t, 64> rpdo_data_{};
   bool rpdo_pending_ = false;
   bool silent_ = false;
+  std::int32_t position_offset_ = 0;
+  bool feedback_frozen_ = false;
+  bool pdo_silent_ = false;
   bool fault_reaction_ = false;
   std::int64_t fault_reaction_end_ns_ = 0;
   bool consumer_armed_ = false;  // a heartbeat of the consumed node was seen

@@ -2,8 +2,8 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
-#include "control/model/model_builder.hpp"
 #include "control/surface/board_build_params.hpp"
 #include "geometry/brain_dome.hpp"
 #include "geometry/mesh_generators.hpp"
@@ -77,17 +77,13 @@ geometry::TriangleMesh phantomMesh(Phantom phantom, int dome_rings, Eigen::Vecto
 }  // namespace
 
 ClosedLoopRig::ClosedLoopRig(const RigOptions& options)
-    : board_(rigBoard(options)),
-      robot_(model::buildModel(board_)),
-      controller_model_(controller::makeControllerModel(board_, robot_)),
-      safety_model_(safety::makeSafetyModel(board_, robot_)),
-      setpoints_(controller::setpointLimitsFromBoard(board_)),
-      tool_gravity_(ft::ToolGravity(board_)) {
-  controller::initControllerData(controller_model_, controller_data_);
-  safety::initSafetyData(safety_model_, safety_data_);
-  ft_frame_ = model::frameIndex(robot_, "ft_sensor");
-  if (ft_frame_ < 0) throw std::runtime_error("rig: the model has no ft_sensor frame");
-
+    : board_(rigBoard(options)), io_(board_) {
+  if (options.bring_up && !(options.start_height_m > core::ControlCore::kTareClearance)) {
+    throw std::invalid_argument(
+        "rig: start_height_m = " + std::to_string(options.start_height_m) +
+        ": the F/T is tared only with the probe more than " +
+        std::to_string(core::ControlCore::kTareClearance) + " m clear of the surface");
+  }
   sim::PlantOptions plant_options;
   plant_options.seed = options.seed;
   plant_options.joint_friction = options.joint_friction;
@@ -116,70 +112,107 @@ ClosedLoopRig::ClosedLoopRig(const RigOptions& options)
   tissue_ = std::make_unique<sim::MeshTissue>(truth_surface_);
   plant_->setTissue(tissue_.get());
 
-  // Start the setpoints where the probe is.
-  controller::updateKinematics(controller_model_, controller_data_, plant_->state().q);
-  surface::closestPoint(*surface_, scratch_, controller_data_.tcp_pose.translation, point_);
-  const Eigen::Vector3d x_axis = controller_data_.tcp_pose.rotation.col(0);
-  const double psi = std::atan2(-x_axis.dot(point_.frame.col(1)), x_axis.dot(point_.frame.col(0)));
-  start_ << point_.s.x(), point_.s.y(), point_.signed_distance, psi;
-  setpoints_.reset(start_);
-
+  // The mesh perception would publish, handed to the core as ius-control's ingest does.
+  slot_.publish(surface_);
+  core_ = std::make_unique<core::ControlCore>(board_, &slot_);
   loop_ = std::make_unique<sim::LockstepLoop>(
       *plant_, board_.control.rate_hz,
       [this](const sim::LoopSample& sample, sim::LoopCommand& command) {
         controlCycle(sample, command);
       });
+  loop_->run(1);  // the first feedback: the core knows q (a reset needs it)
+  updateStart();
+  if (options.bring_up) bringUp();
 }
 
-void ClosedLoopRig::controlCycle(const sim::LoopSample& sample, sim::LoopCommand& command) {
-  controller::updateKinematics(controller_model_, controller_data_, sample.q);
-  surface::closestPoint(*surface_, scratch_, controller_data_.tcp_pose.translation, point_);
-  controller::Setpoint setpoint;
-  setpoints_.step(controller_model_.period_s, setpoint);
+ClosedLoopRig::~ClosedLoopRig() {
+  loop_.reset();
+  core_.reset();  // the slot's reader first
+}
 
-  controller::ControllerInput input;
-  input.mode = controller::ControlMode::kSurfaceImpedance;
-  input.q = sample.q;
-  input.qdot = sample.qdot;
-  input.surface_point = &point_;
-  input.surface.position = setpoint.position.head<3>();
-  input.surface.velocity = setpoint.velocity.head<3>();
-  input.surface.psi = setpoint.position[3];
-  controller::ControllerOutput output;
-  controller::controllerStep(controller_model_, controller_data_, input, output);
-
-  // The F/T force into the base frame with the measured kinematics, as the RT loop does.
-  const model::Transform sensor = model::framePose(robot_, controller_data_.robot, ft_frame_);
-  safety::SafetyInput safety_input;
-  safety_input.cycle = sample.cycle;
-  safety_input.time_s = sample.time_s;
-  safety_input.q = sample.q;
-  safety_input.qdot = sample.qdot;
-  safety_input.tau_command = output.tau;
-  safety_input.ft_valid = true;
-  // As ius-control does: tare on the first sample (at rest, out of contact), then remove the
-  // probe weight's change with the orientation.
-  if (!tared_) {
-    tare_ = sample.wrench;
-    tared_ = true;
+void ClosedLoopRig::bringUp() {
+  const std::int64_t first = loop_->cycle();
+  runtime::Command reset;
+  reset.type = runtime::CommandType::kReset;
+  const runtime::CommandResult result = command(reset);
+  if (result.refusal != runtime::Refusal::kNone) {
+    throw std::runtime_error("rig: bring-up: " + runtime::describeCommandResult(result));
   }
-  const ft::Wrench contact = tool_gravity_.apply(sample.wrench - tare_, sensor.rotation);
-  safety_input.force = sensor.rotation * contact.head<3>();
-  safety_input.surface_point = &point_;
-  safety_input.surface_mode = true;
-  safety_input.stamps = {sample.time_s, sample.time_s, sample.time_s, sample.time_s, sample.time_s};
-  safety_input.kinematics = &controller_data_.robot;
-  safety::SafetyOutput safety_output;
-  safety::safetyStep(safety_model_, safety_data_, safety_input, safety_output);
-  controller::noteAppliedTorque(controller_data_, safety_output.tau);
+  const std::int64_t max_cycles = std::llround(1.0 / loop_->period());
+  for (std::int64_t c = 0; c < max_cycles && core_->tare() != core::TareState::kVerified; ++c) {
+    loop_->run(1);
+  }
+  if (core_->tare() != core::TareState::kVerified) {
+    throw std::runtime_error(std::string("rig: bring-up: no verified F/T tare within 1 s (tare ") +
+                             core::toString(core_->tare()) + ", safety " +
+                             safety::toString(core_->safetyData().state) + ")");
+  }
+  bring_up_cycles_ = loop_->cycle() - first;
+  updateStart();
+  loop_->clearTrace();
+}
 
-  command.tau = safety_output.tau;
-  command.brake = !safety_output.torque_enabled;
-  command.rho = controller_data_.coordinates.rho;
-  command.rho_desired.head<4>() = setpoint.position;
-  command.misalignment_rad = controller_data_.coordinates.axis_misalignment_rad;
-  command.monitored_force = safety_output.normal_force;
-  command.status = static_cast<int>(safety_output.state);
+runtime::CommandResult ClosedLoopRig::command(runtime::Command command) {
+  command.sequence = ++sequence_;
+  const core::ApplyOutcome outcome = core_->apply(command);
+  if (!outcome.pending) return outcome.result;
+  const std::int64_t max_cycles = std::llround(2.0 / loop_->period());
+  deferred_ready_ = false;
+  for (std::int64_t c = 0; c < max_cycles && !deferred_ready_; ++c) loop_->run(1);
+  if (!deferred_ready_) {
+    runtime::CommandResult unanswered = outcome.result;
+    unanswered.refusal = runtime::Refusal::kNotAcknowledged;
+    return unanswered;
+  }
+  deferred_ready_ = false;
+  return deferred_;
+}
+
+runtime::CommandResult ClosedLoopRig::contact(double distance_m) {
+  runtime::Command contact;
+  contact.type = runtime::CommandType::kContact;
+  contact.distance_m = distance_m;
+  return command(contact);
+}
+
+runtime::CommandResult ClosedLoopRig::raster(const runtime::RasterPattern& pattern) {
+  runtime::Command raster;
+  raster.type = runtime::CommandType::kRaster;
+  raster.raster = pattern;
+  return command(raster);
+}
+
+// The probe's (s1, s2, d, psi) as the core's startSurfaceMode() takes it.
+void ClosedLoopRig::updateStart() {
+  const controller::ControllerData& data = core_->controllerData();
+  surface::SurfacePoint point;
+  surface::closestPoint(*surface_, scratch_, data.tcp_pose.translation, point);
+  const Eigen::Vector3d x_axis = data.tcp_pose.rotation.col(0);
+  const double psi = std::atan2(-x_axis.dot(point.frame.col(1)), x_axis.dot(point.frame.col(0)));
+  start_ << point.s.x(), point.s.y(), point.signed_distance, psi;
+}
+
+// One cycle of ius-control's loop (ControlLoop::run) on the plant's I/O.
+void ClosedLoopRig::controlCycle(const sim::LoopSample& sample, sim::LoopCommand& command) {
+  io_.latch(sample);
+  const bool joints_ok = io_.read(state_);
+  core::CoreInput input = core::coreInputFromIo(io_, state_, joints_ok, sample.cycle);
+  input.command_stamp_s = input.time_s;  // the supervising client (the rig) is always alive
+  core_->step(input, output_);
+  if (output_.request_tare) io_.tareFt();
+  if (output_.request_enable) io_.enableTorque();
+  if (!output_.torque_enabled) io_.disableTorque();
+  if (core_->takeDeferredResult(deferred_)) deferred_ready_ = true;
+  io_.sendTorque(output_.tau);
+
+  command.tau = io_.torque();
+  command.brake = io_.brakesEngaged();
+  const controller::ControllerData& data = core_->controllerData();
+  command.rho = data.coordinates.rho;
+  command.rho_desired.head<4>() = core_->setpoint().position;
+  command.misalignment_rad = data.coordinates.axis_misalignment_rad;
+  command.monitored_force = output_.normal_force_n;
+  command.status = static_cast<int>(output_.safety);
 }
 
 surface::SurfacePoint ClosedLoopRig::truthPoint(const Eigen::Vector3d& tcp) {

@@ -1,21 +1,34 @@
 #pragma once
 // The closed loop of issue 3 item 8, assembled from the real parts: the MuJoCo plant with the
-// Winkler tissue on a phantom mesh, and in the controller callback the surface query, the
-// setpoint generator, the impedance controller and the safety monitor, exactly in RT order.
+// Winkler tissue on a phantom mesh, closed in lockstep by the control core that ius-control
+// runs (core::ControlCore::step: commands, surface query, setpoints, impedance law, F/T tare and
+// tool-gravity compensation, safety monitor). The core reads the plant through PlantRobotIo, on
+// the input ius-control builds, and the rig applies the core's requests (tare, enable, torque
+// off) the way ius-control's loop does: read -> step -> tare / enable / disable -> send.
+//
+// The operator's side: commands go through ControlCore::apply (command()), as from the command
+// socket, with its checks. The core starts latched `restarted`; the constructor brings it up
+// as an operator would (bringUp(): reset, the drives enabled, the F/T tared verified out of
+// contact) unless RigOptions::bring_up is false. The probe must therefore start more than
+// core::ControlCore::kTareClearance above the surface, at rest.
+//
+// Each cycle's trace row (sim::TraceRow) carries the core's torque, rho and rho_d, the
+// monitored normal force and the safety state (status).
 #include <functional>
 #include <memory>
 #include <string>
 
 #include "board/board.hpp"
-#include "control/controller/controller.hpp"
-#include "control/controller/setpoint_generator.hpp"
-#include "control/safety/safety_monitor.hpp"
+#include "control/core/control_core.hpp"
+#include "control/runtime/command.hpp"
+#include "control/runtime/command_result.hpp"
 #include "control/surface/closest_point.hpp"
 #include "control/surface/surface_model.hpp"
-#include "drivers/ft/tool_gravity.hpp"
+#include "control/surface/surface_slot.hpp"
 #include "sim/lockstep/lockstep_loop.hpp"
 #include "sim/plant/mesh_tissue.hpp"
 #include "sim/plant/plant.hpp"
+#include "sim/procedure/plant_robot_io.hpp"
 
 namespace ius::procedure {
 
@@ -24,7 +37,8 @@ const char* toString(Phantom phantom);
 
 struct RigOptions {
   Phantom phantom = Phantom::kPlane;
-  double start_height_m = 0.005;  // probe face above the surface at the start
+  // Probe face above the surface at the start: more than the core's tare clearance (3 mm).
+  double start_height_m = 0.005;
   std::uint64_t seed = 1;
   bool joint_friction = true;
   bool sensor_noise = true;
@@ -33,21 +47,44 @@ struct RigOptions {
   int dome_rings = 80;
   std::string board_dir;                            // empty: the source tree's boards/sim
   std::function<void(board::Board&)> adjust_board;  // e.g. a test isolating one safety watch
+  bool bring_up = true;  // false: the core stays latched `restarted` until bringUp()
 };
 
 class ClosedLoopRig {
  public:
+  // Throws std::runtime_error when the surface cannot be built or the bring-up fails.
   explicit ClosedLoopRig(const RigOptions& options);
+  ~ClosedLoopRig();
+  ClosedLoopRig(const ClosedLoopRig&) = delete;
+  ClosedLoopRig& operator=(const ClosedLoopRig&) = delete;
+
+  // The operator's reset, then cycles until the F/T tare is verified (at most 1 s): afterwards
+  // the core holds the arm, torque on, and takes surface commands. Clears the trace. Throws
+  // std::runtime_error naming what failed (the reset's refusal, no verified tare).
+  void bringUp();
+  // An operator command through ControlCore::apply (its sequence is numbered here). A deferred
+  // one (reset) runs cycles until it is answered (at most 2 s).
+  runtime::CommandResult command(runtime::Command command);
+  // `contact d_d` and `raster s1 s2 length width spacing speed` (docs/command-protocol.md).
+  runtime::CommandResult contact(double distance_m);
+  runtime::CommandResult raster(const runtime::RasterPattern& pattern);
+  // The operator's stop (category 1), latched at the next cycle.
+  void requestStop() { core_->requestStop(); }
 
   sim::Plant& plant() { return *plant_; }
   sim::LockstepLoop& loop() { return *loop_; }
-  controller::SetpointGenerator& setpoints() { return setpoints_; }
+  core::ControlCore& core() { return *core_; }
+  const PlantRobotIo& io() const { return io_; }
+  const core::CoreOutput& output() const { return output_; }
+  const controller::SetpointGenerator& setpoints() const { return core_->setpoints(); }
   const board::Board& board() const { return board_; }
-  const controller::ControllerModel& controllerModel() const { return controller_model_; }
-  const safety::SafetyData& safetyData() const { return safety_data_; }
+  const controller::ControllerModel& controllerModel() const { return core_->controllerModel(); }
+  const safety::SafetyData& safetyData() const { return core_->safetyData(); }
   const surface::SurfaceModel& surface() const { return *surface_; }
-  // rho_d at the start: the probe's own (s1, s2, d, psi), so nothing jumps.
+  // The probe's own (s1, s2, d, psi) after the bring-up: where a surface command starts rho_d.
   const Eigen::Vector4d& start() const { return start_; }
+  // Cycles the bring-up took (reset to verified tare).
+  std::int64_t bringUpCycles() const { return bring_up_cycles_; }
 
   // Truth: the probe TCP's signed distance and the surface normal at its closest point (the
   // normal at the probe-footprint scale: the orientation the procedure asks for).
@@ -59,26 +96,25 @@ class ClosedLoopRig {
 
  private:
   void controlCycle(const sim::LoopSample& sample, sim::LoopCommand& command);
+  void updateStart();
 
   board::Board board_;
-  model::Model robot_;
-  controller::ControllerModel controller_model_;
-  controller::ControllerData controller_data_;
-  safety::SafetyModel safety_model_;
-  safety::SafetyData safety_data_;
   std::shared_ptr<const surface::SurfaceModel> surface_;        // the controller's
   std::shared_ptr<const surface::SurfaceModel> truth_surface_;  // the tissue's exact mesh
+  surface::SurfaceSlot slot_;                                   // hands surface_ to the core
   surface::QueryScratch scratch_;
   surface::QueryScratch truth_scratch_;
-  surface::SurfacePoint point_;
   std::unique_ptr<sim::MeshTissue> tissue_;
   std::unique_ptr<sim::Plant> plant_;
+  std::unique_ptr<core::ControlCore> core_;
+  PlantRobotIo io_;
+  ipc::RobotStateSample state_;
+  core::CoreOutput output_;
   std::unique_ptr<sim::LockstepLoop> loop_;
-  controller::SetpointGenerator setpoints_;
-  model::FrameIndex ft_frame_ = -1;
-  ft::ToolGravityCompensation tool_gravity_;
-  ft::Wrench tare_ = ft::Wrench::Zero();
-  bool tared_ = false;
+  std::uint64_t sequence_ = 0;
+  bool deferred_ready_ = false;
+  runtime::CommandResult deferred_;
+  std::int64_t bring_up_cycles_ = 0;
   Eigen::Vector4d start_ = Eigen::Vector4d::Zero();
 };
 
