@@ -215,33 +215,6 @@ int run(const Options& options, const ius::board::Board& board) {
     for (const auto& bus : can_io->schedule().buses) {
       std::fprintf(stderr, "ius-control: %s\n", bus.describe().c_str());
     }
-    runtime::CycleTick tick;
-    canopen::StartupStatus status = canopen::StartupStatus::kInProgress;
-    const std::int64_t limit_cycles = static_cast<std::int64_t>(5.0 * board.control.rate_hz);
-    for (std::int64_t c = 0; c < limit_cycles && status == canopen::StartupStatus::kInProgress &&
-                             g_signal.load() == 0 && trigger.waitForCycle(tick);
-         ++c) {
-      status = can_io->startup();
-      trigger.cycleDone(tick);
-    }
-    if (trigger.lost()) {
-      throw std::runtime_error("the cycle trigger was lost during CAN start-up: " +
-                               std::string(trigger.lostReason()));
-    }
-    if (g_signal.load() != 0) {
-      std::fprintf(stderr,
-                   "ius-control: signal %s during CAN start-up: the drives were never "
-                   "enabled, exiting\n",
-                   strsignal(g_signal.load()));
-      return 0;
-    }
-    if (status != canopen::StartupStatus::kReady) {
-      throw std::runtime_error("CAN start-up " +
-                               std::string(status == canopen::StartupStatus::kFailed
-                                               ? "failed: " + can_io->startupError()
-                                               : "did not finish within 5 s"));
-    }
-    std::fprintf(stderr, "ius-control: CAN start-up done (%d masters)\n", can_io->masterCount());
   }
   RobotIo* io = can_io.get();
   surface::SurfaceSlot surface_slot;
@@ -297,6 +270,39 @@ int run(const Options& options, const ius::board::Board& board) {
   surface_swap.attachTo(hooks);
   MeshIngest ingest(mesh_shm, hooks, 0.001);
   ingest.start();
+
+  // The buses' start-up runs in lockstep last, right before the RT loop takes the cycles over:
+  // everything that takes time (the core, the socket, the mesh ingest) is ready by then, so
+  // the cycles never pause between the two (ius-sim takes a long pause for a lost controller).
+  if (can_io) {
+    runtime::CycleTick tick;
+    canopen::StartupStatus status = canopen::StartupStatus::kInProgress;
+    const std::int64_t limit_cycles = static_cast<std::int64_t>(5.0 * board.control.rate_hz);
+    for (std::int64_t c = 0; c < limit_cycles && status == canopen::StartupStatus::kInProgress &&
+                             g_signal.load() == 0 && trigger.waitForCycle(tick);
+         ++c) {
+      status = can_io->startup();
+      trigger.cycleDone(tick);
+    }
+    if (trigger.lost()) {
+      throw std::runtime_error("the cycle trigger was lost during CAN start-up: " +
+                               std::string(trigger.lostReason()));
+    }
+    if (g_signal.load() != 0) {
+      std::fprintf(stderr,
+                   "ius-control: signal %s during CAN start-up: the drives were never "
+                   "enabled, exiting\n",
+                   strsignal(g_signal.load()));
+      return 0;
+    }
+    if (status != canopen::StartupStatus::kReady) {
+      throw std::runtime_error("CAN start-up " +
+                               std::string(status == canopen::StartupStatus::kFailed
+                                               ? "failed: " + can_io->startupError()
+                                               : "did not finish within 5 s"));
+    }
+    std::fprintf(stderr, "ius-control: CAN start-up done (%d masters)\n", can_io->masterCount());
+  }
 
   runtime::RtThreadConfig rt_config;
   rt_config.name = "ius-control-rt";

@@ -55,7 +55,7 @@ struct Options {
   std::string start = "crown";
   double height_m = 0.005;
   double wait_s = 20.0;               // wall time to wait for the controller's first cycle
-  double controller_timeout_s = 1.0;  // wall time without a controller cycle: it is gone
+  double controller_timeout_s = 3.0;  // wall time without a controller cycle: it is gone
   double after_loss_s = 3.0;          // simulated time to run on without the controller
   int sync_loss_periods = 20;
   int controller_heartbeat_node = 0;

@@ -76,13 +76,12 @@ geometry::TriangleMesh phantomMesh(Phantom phantom, int dome_rings, Eigen::Vecto
 
 }  // namespace
 
-ClosedLoopRig::ClosedLoopRig(const RigOptions& options)
-    : board_(rigBoard(options)), io_(board_) {
+ClosedLoopRig::ClosedLoopRig(const RigOptions& options) : board_(rigBoard(options)), io_(board_) {
   if (options.bring_up && !(options.start_height_m > core::ControlCore::kTareClearance)) {
-    throw std::invalid_argument(
-        "rig: start_height_m = " + std::to_string(options.start_height_m) +
-        ": the F/T is tared only with the probe more than " +
-        std::to_string(core::ControlCore::kTareClearance) + " m clear of the surface");
+    throw std::invalid_argument("rig: start_height_m = " + std::to_string(options.start_height_m) +
+                                ": the F/T is tared only with the probe more than " +
+                                std::to_string(core::ControlCore::kTareClearance) +
+                                " m clear of the surface");
   }
   sim::PlantOptions plant_options;
   plant_options.seed = options.seed;

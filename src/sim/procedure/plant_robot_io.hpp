@@ -53,7 +53,7 @@ class PlantRobotIo final : public core::RobotIo {
 
  private:
   bool ft_expected_ = false;
-  double force_range_n_ = 0.0;    // 0: no range (never saturated)
+  double force_range_n_ = 0.0;  // 0: no range (never saturated)
   double torque_range_nm_ = 0.0;
   sim::LoopSample sample_;
   ft::Wrench untared_ = ft::Wrench::Zero();

@@ -1,6 +1,8 @@
-// The full RT control step on the ~100k-triangle brain dome: FK, J, g, M (updateKinematics), the
-// surface query at the TCP, rho, J_rho and the law (controllerStep) and the safety monitor.
-// The arm sweeps over the dome a few millimetres above it, as during an approach and scan.
+// The whole RT control step on the ~100k-triangle brain dome, as ius-control runs it:
+// ControlCore::step (core::ControlCore: the setpoint generator, FK, J, g, M, the surface query at
+// the TCP, rho, J_rho and the law, the F/T tool-gravity compensation and the safety monitor), in
+// surface impedance after a reset and a verified tare. The arm sweeps over the dome a few
+// millimetres above it, as during an approach and scan.
 // KDL's kinematics step (kdl_step_ns_median's) is timed on the same thread in alternating blocks
 // of cycles, so that the ratio the issue asks for sees the same machine load on both sides.
 #include <algorithm>
@@ -13,6 +15,9 @@
 
 #include "bench/bench_registry.hpp"
 #include "control/controller/controller.hpp"
+#include "control/core/control_core.hpp"
+#include "control/runtime/command.hpp"
+#include "control/runtime/command_result.hpp"
 #include "control/model/model_builder.hpp"
 #include "control/runtime/rt_thread.hpp"
 #include "control/safety/safety_monitor.hpp"
@@ -32,11 +37,8 @@ IUS_BENCH(control_step) {
   const ius::model::Model robot = ius::model::buildModel(context.board);
   const ius::controller::ControllerModel cm =
       ius::controller::makeControllerModel(context.board, robot);
-  const ius::safety::SafetyModel sm = ius::safety::makeSafetyModel(context.board, robot);
   ius::controller::ControllerData cd;
   ius::controller::initControllerData(cm, cd);
-  ius::safety::SafetyData sd;
-  ius::safety::initSafetyData(sm, sd);
 
   // The dome under the TCP of the posture, its top 5 mm below the probe face.
   ius::controller::updateKinematics(cm, cd, cm.posture);
@@ -58,11 +60,57 @@ IUS_BENCH(control_step) {
   ius::surface::QueryScratch scratch;
   ius::surface::SurfacePoint point;
 
-  ius::controller::ControllerInput input;
-  input.mode = ius::controller::ControlMode::kSurfaceImpedance;
-  ius::controller::ControllerOutput output;
-  ius::safety::SafetyInput safety_input;
-  ius::safety::SafetyOutput safety_output;
+  // The control core over the dome, in the state ius-control is in during a scan: reset, the
+  // F/T tare verified above the surface, then surface impedance 2 mm above it.
+  ius::surface::SurfaceSlot slot;
+  slot.publish(surface.model);
+  ius::core::ControlCore core(context.board, &slot);
+  ius::ipc::RobotStateSample sample;
+  ius::core::CoreOutput core_output;
+  auto coreInput = [&](int cycle, const ius::model::JointVector& q,
+                       const ius::model::JointVector& qdot) {
+    const double t = 1.0 + cycle * cm.period_s;
+    for (int i = 0; i < 7; ++i) {
+      sample.q[i] = q[i];
+      sample.qdot[i] = qdot[i];
+    }
+    sample.wrench = {0.0, 0.0, 0.5, 0.0, 0.0, 0.0};
+    ius::core::CoreInput in;
+    in.cycle = cycle;
+    in.time_s = t;
+    in.state = &sample;
+    in.joints_ok = in.drives_enabled = in.ft_expected = in.ft_valid = true;
+    in.joints_stamp_s = in.joints_newest_stamp_s = in.ft_stamp_s = in.command_stamp_s = t;
+    return in;
+  };
+  auto command = [](ius::runtime::CommandType type, double d = 0.0) {
+    ius::runtime::Command c;
+    c.type = type;
+    c.distance_m = d;
+    return c;
+  };
+  // Into surface impedance (again after a stop the synthetic sweep may trip): reset, hold, contact.
+  auto enterSurfaceMode = [&](int& cycle) {
+    for (int k = 0; k < 5; ++k, ++cycle) {  // feedback first: a reset needs it
+      core.step(coreInput(cycle, cm.posture, ius::model::JointVector::Zero()), core_output);
+    }
+    core.apply(command(ius::runtime::CommandType::kReset));
+    for (int k = 0; k < 50; ++k, ++cycle) {
+      core.step(coreInput(cycle, cm.posture, ius::model::JointVector::Zero()), core_output);
+    }
+    ius::runtime::CommandResult ignored;
+    core.takeDeferredResult(ignored);
+    core.apply(command(ius::runtime::CommandType::kHold));
+    return core.apply(command(ius::runtime::CommandType::kContact, 0.002)).result;
+  };
+  int setup_cycle = 0;
+  const ius::runtime::CommandResult entered = enterSurfaceMode(setup_cycle);
+  if (entered.refusal != ius::runtime::Refusal::kNone) {
+    std::fprintf(stderr, "# control_step: the core did not enter surface impedance: %s\n",
+                 ius::runtime::describeCommandResult(entered).c_str());
+    return;
+  }
+  std::size_t surface_cycles = 0;
 
   const int cycles = 40000;
   constexpr int kBlock = 500;  // control cycles, then as many KDL steps, alternately
@@ -97,34 +145,22 @@ IUS_BENCH(control_step) {
       ius::model::JointVector qdot = ius::model::JointVector::Zero();
       qdot(0) = 0.07 * std::cos(0.7 * t);
 
+      const ius::core::CoreInput in = coreInput(setup_cycle + cycle, q, qdot);
       ius::testing::AllocationCounter counter;
       const auto start = Clock::now();
-      ius::controller::updateKinematics(cm, cd, q);
-      ius::surface::closestPoint(*surface.model, scratch, cd.tcp_pose.translation, point);
-      input.q = q;
-      input.qdot = qdot;
-      input.surface_point = &point;
-      input.surface.position << point.s, 0.002;
-      ius::controller::controllerStep(cm, cd, input, output);
-      safety_input.cycle = cycle;
-      safety_input.time_s = t;
-      safety_input.stamps = {t, t, t, t, t};
-      safety_input.q = q;
-      safety_input.qdot = qdot;
-      safety_input.tau_command = output.tau;
-      safety_input.ft_valid = true;
-      safety_input.force = Eigen::Vector3d(0, 0, 0.5);
-      safety_input.surface_point = &point;
-      safety_input.surface_mode = true;
-      safety_input.kinematics = &cd.robot;  // shared as in ius-control
-      ius::safety::safetyStep(sm, sd, safety_input, safety_output);
+      core.step(in, core_output);
       const auto end = Clock::now();
       allocations += counter.count();
-      ius::bench::doNotOptimize(safety_output.tau);
+      ius::bench::doNotOptimize(core_output.tau);
       ns.push_back(static_cast<double>(
           std::chrono::duration_cast<std::chrono::nanoseconds>(end - start).count()));
-      // The bench measures cost, not safety: keep the monitor from latching a stop.
-      if (sd.state != ius::safety::SafetyState::kNormal) ius::safety::safetyReset(sd, cycle);
+      surface_cycles += core.mode() == ius::runtime::CommandType::kContact &&
+                        core.safetyData().state == ius::safety::SafetyState::kNormal;
+      // The bench measures cost, not safety: a latched stop is reset and the scan resumed.
+      if (core.safetyData().state != ius::safety::SafetyState::kNormal) {
+        int resume = setup_cycle + cycle + 1;
+        enterSurfaceMode(resume);
+      }
       if ((cycle + 1) % kBlock == 0) {
         for (int k = cycle + 1 - kBlock; k <= cycle; ++k) {
           const auto kdl_start = Clock::now();
@@ -172,6 +208,8 @@ IUS_BENCH(control_step) {
   ius::bench::report("control_step_ns_median", ius::bench::median(ns), "ns");
   ius::bench::report("control_step_ns_p999", ius::bench::percentile(ns, 0.999), "ns");
   ius::bench::report("control_step_allocs", static_cast<double>(allocations), "count");
+  ius::bench::report("control_step_surface_share",
+                     static_cast<double>(surface_cycles) / static_cast<double>(cycles), "ratio");
   ius::bench::report("control_step_fixed_work_ns_median", ius::bench::median(fixed_ns), "ns");
   ius::bench::report("control_step_fixed_work_ns_p999", ius::bench::percentile(fixed_ns, 0.999),
                      "ns");

@@ -23,9 +23,12 @@ IUS_BENCH(control_step_overruns) {
   try {
     ius::orchestrator::SimSession session(options);
     session.waitUntilSimTime(0.5);
-    const std::string reply = session.sendCommand("hold");
-    if (reply.rfind("ok", 0) != 0) {
-      std::fprintf(stderr, "# control_step_overruns: hold refused: %s\n", reply.c_str());
+    // The controller starts latched: the operator's reset, then hold.
+    for (const char* line : {"reset", "hold"}) {
+      const std::string reply = session.sendCommand(line);
+      if (reply.rfind("ok", 0) != 0) {
+        std::fprintf(stderr, "# control_step_overruns: %s refused: %s\n", line, reply.c_str());
+      }
     }
     const ius::orchestrator::SessionOutcome outcome = session.finish(kMeasured_s + 120.0);
     const auto& c = outcome.control;
