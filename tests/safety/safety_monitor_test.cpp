@@ -48,6 +48,7 @@ struct Rig {
     safetyStep(model, data, input, out);
     ++input.cycle;
     input.time_s += model.period_s;
+    input.q += input.qdot * model.period_s;  // consistent feedback: the joints move as they say
     input.stamps = {input.time_s, input.time_s, input.time_s, input.time_s, input.time_s};
     return out;
   }
@@ -422,4 +423,24 @@ TEST_CASE("an operator stop is a category-1 stop: damped, then torque off, latch
   out = rig.step();
   CHECK(out.state == SafetyState::kNormal);
   CHECK(out.torque_enabled);
+}
+
+TEST_CASE("a stuck encoder (position frozen while the joint reports motion) is a category-0 stop") {
+  Rig rig;
+  rig.input.surface_mode = false;
+  rig.input.qdot(6) = 0.2;
+  SafetyOutput out;
+  for (int i = 0; i < 3 * kFeedbackWindowCycles; ++i) out = rig.step();  // honest motion
+  CHECK(out.state == SafetyState::kNormal);
+  const JointVector stuck = rig.input.q;
+  int cycles = 0;
+  while (out.state == SafetyState::kNormal && cycles < 3 * kFeedbackWindowCycles) {
+    out = rig.step();
+    rig.input.q = stuck;  // the encoder no longer follows
+    ++cycles;
+  }
+  CHECK(out.state == SafetyState::kStop0);
+  CHECK(rig.data.cause == Watch::kJointFeedback);
+  CHECK(rig.data.log.newest().index == 6);
+  CHECK(cycles <= 2 * kFeedbackWindowCycles);
 }

@@ -84,7 +84,7 @@ const char* toString(Watch watch) {
       "joint_velocity",     "joint_torque",  "workspace",   "keep_out",     "penetration",
       "orientation",        "joints_age",    "joint_lost",  "ft_age",       "mesh_age",
       "command_age",        "overrun",       "non_finite",  "ft_saturated", "operator_stop",
-      "drive_disabled",     "reset"};
+      "drive_disabled",     "joint_feedback", "reset"};
   static_assert(sizeof(kNames) / sizeof(kNames[0]) == kWatchCount + 1);
   return kNames[static_cast<std::size_t>(watch)];
 }
@@ -126,6 +126,8 @@ std::array<Reaction, kWatchCount> defaultReactions() {
   r[slot(Watch::kOperatorStop)] = Reaction::kStop1;
   // One drive dropped out (its own fault reaction brakes it): the others are damped to rest.
   r[slot(Watch::kDriveDisabled)] = Reaction::kStop1;
+  // A joint whose reading is wrong cannot be damped on: brakes at once.
+  r[slot(Watch::kJointFeedback)] = Reaction::kStop0;
   return r;
 }
 
@@ -182,6 +184,8 @@ void initSafetyData(const SafetyModel&, SafetyData& data) {
   data.consecutive_overruns = 0;
   data.has_previous = false;
   data.started = false;
+  data.feedback_cycles = 0;
+  data.feedback_integral.setZero();
   data.log.clear();
 }
 
@@ -288,6 +292,26 @@ SafetyState safetyStep(const SafetyModel& model, SafetyData& data, const SafetyI
         eval.check(Watch::kOrientation, deviation > limits.orientation_max_rad, deviation,
                    limits.orientation_max_rad);
       }
+    }
+  }
+
+  // Feedback consistency: over each window the position must move as its own velocity says.
+  // A stuck encoder (the position frozen while the drive still reports motion, or a repeated
+  // sample) leaves the integrated velocity unexplained; honest readings agree to the velocity
+  // filter's lag and the encoder's resolution, far inside the tolerance.
+  if (finite) {
+    if (data.feedback_cycles == 0) data.feedback_q_start = input.q;
+    data.feedback_integral += input.qdot * model.period_s;
+    if (++data.feedback_cycles >= kFeedbackWindowCycles) {
+      for (int i = 0; i < model::kDof; ++i) {
+        const double moved = input.q(i) - data.feedback_q_start(i);
+        const double expected = data.feedback_integral(i);
+        const double tolerance = kFeedbackToleranceRad + kFeedbackToleranceShare * std::abs(expected);
+        const double mismatch = std::abs(moved - expected);
+        eval.check(Watch::kJointFeedback, mismatch > tolerance, mismatch, tolerance, i);
+      }
+      data.feedback_cycles = 0;
+      data.feedback_integral.setZero();
     }
   }
 

@@ -29,6 +29,12 @@ struct SafetyConfigError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Feedback consistency (Watch::kJointFeedback): every window, each joint's displacement must
+// match its integrated velocity to within the tolerance (absolute plus a share of the motion).
+inline constexpr int kFeedbackWindowCycles = 50;
+inline constexpr double kFeedbackToleranceRad = 1.0e-3;
+inline constexpr double kFeedbackToleranceShare = 0.2;
+
 struct SafetyModel {
   model::Model robot;
   model::FrameIndex tcp_frame = -1;
@@ -104,6 +110,9 @@ struct SafetyData {
   int consecutive_overruns = 0;
   bool started = false;       // the first cycle has run
   double start_time_s = 0.0;  // its time: inputs never received are aged from here
+  int feedback_cycles = 0;    // into the current consistency window
+  JointVector feedback_q_start = JointVector::Zero();
+  JointVector feedback_integral = JointVector::Zero();  // of qdot over the window
   double stop1_start_s = 0.0;
   Vector3 retreat_target = Vector3::Zero();
   Matrix3 retreat_rotation = Matrix3::Identity();

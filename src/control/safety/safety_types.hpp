@@ -27,6 +27,7 @@ enum class Watch : std::uint8_t {
   kFtSaturated,    // the F/T sensor reads at its range: the true force is unknown, at least that
   kOperatorStop,   // the operator's `stop` (or SIGTERM/SIGINT): a category-1 stop, latched
   kDriveDisabled,  // a drive left Operation Enabled while torque was commanded (fault, quick stop)
+  kJointFeedback,  // a joint's position does not follow its own velocity (a stuck encoder)
   kReset,          // not a watch: an explicit reset, recorded in the log
 };
 inline constexpr std::size_t kWatchCount = static_cast<std::size_t>(Watch::kReset);

@@ -74,7 +74,9 @@ bool AtiNetFtCanDriver::onFrame(const can::Frame& frame, std::int64_t now_ns) {
   r.counts = {first_half_[0], first_half_[2], fz, first_half_[1], first_half_[3], tz};
   r.status = status;
   r.sample_counter = counter;
-  r.stamp_ns = frame.timestamp_ns != 0 ? frame.timestamp_ns : now_ns;
+  // The reading is as old as its sample: a repeated counter is the same sample again (a stuck
+  // sensor), so it must age, not look fresh.
+  if (is_new) r.stamp_ns = frame.timestamp_ns != 0 ? frame.timestamp_ns : now_ns;
   bool saturated = (status & (kStatusSaturated | kStatusError)) != 0;
   for (int i = 0; i < 6; ++i) {
     const double per = i < 3 ? config_.counts_per_force : config_.counts_per_torque;

@@ -31,7 +31,7 @@ struct FtReading {
   std::array<std::int16_t, 6> counts{};  // Fx Fy Fz Tx Ty Tz as received
   std::uint16_t status = 0;
   std::uint16_t sample_counter = 0;
-  std::int64_t stamp_ns = 0;  // receive time of the completing frame
+  std::int64_t stamp_ns = 0;  // receive time of the newest sample (a repeated counter keeps it)
   bool valid = false;         // at least one complete sample so far
   bool saturated = false;
   bool stale = true;
