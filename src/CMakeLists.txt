@@ -19,7 +19,8 @@ set(IUS_MODULES
     sim
     perception
     apps
-    orchestrator)
+    orchestrator
+    harness)
 foreach(module ${IUS_MODULES})
   if(IUS_ONLY AND NOT module IN_LIST IUS_ONLY)
     continue()

@@ -32,6 +32,7 @@ foreach(dir bench demo)
     add_subdirectory(${dir})
   endif()
 endforeach()
+add_subdirectory(harness)
 # ius-bench's main parses its arguments with ius::cli and finds its default board through
 # common/board_path.hpp.
 if(TARGET ius-bench)

@@ -10,9 +10,10 @@
 
 namespace ius::harness {
 
-// `kind`: dome nan bad_index flipped wall tiny closed soup wrong_units pieces moved_far.
-// Throws std::invalid_argument for another kind.
-geometry::TriangleMesh faultyMesh(const geometry::TriangleMesh& dome, const std::string& kind);
+// `kind`: dome nan bad_index flipped wall tiny closed soup wrong_units pieces moved_far raised
+// (the dome lifted by raise_m). Throws std::invalid_argument for another kind.
+geometry::TriangleMesh faultyMesh(const geometry::TriangleMesh& dome, const std::string& kind,
+                                  double raise_m = 0.008);
 
 // Corrupts the writer's published slot in place: "wrong_size" (vertex count over capacity),
 // "torn" (the slot's sequence odd, as if caught mid-write; `on` false completes the write).

@@ -29,12 +29,12 @@ struct Step {
   std::string command;
   std::string fault;
   // Fault parameters (which apply depends on the fault; the loader checks).
-  int joint = -1;              // 0-based drive / joint index (the file counts from 1)
-  double value = 0.0;          // magnitude: N, rad, s, counts, probability...
-  double duration_s = -1.0;    // how long the fault lasts; < 0: to the end
-  std::string axis = "fz";     // F/T component: fx fy fz tx ty tz
-  std::string detail;          // CAN: ids ("0x181" or "0x180-0x1ff"); mesh: which mesh
-  int count = 1;               // socket clients, repeated lines, overrun cycles
+  int joint = -1;            // 0-based drive / joint index (the file counts from 1)
+  double value = 0.0;        // magnitude: N, rad, s, counts, probability...
+  double duration_s = -1.0;  // how long the fault lasts; < 0: to the end
+  std::string axis = "fz";   // F/T component: fx fy fz tx ty tz
+  std::string detail;        // CAN: ids ("0x181" or "0x180-0x1ff"); mesh: which mesh
+  int count = 1;             // socket clients, repeated lines, overrun cycles
   // Expectations on this step's reply (commands only).
   std::optional<std::string> reply_prefix;  // "ok", "error contact:"
   std::vector<std::string> reply_contains;  // every one must occur in the reply
@@ -55,8 +55,8 @@ struct Expectations {
   std::optional<int> safe_within_cycles;      // torque off, brakes or retreat after detection
   std::optional<std::vector<EventExpectation>> events;  // the exact set (resets not counted)
   std::optional<std::string> final_safety;              // normal retreat stop1 stop0
-  std::optional<std::string> probe_end;  // out_of_tissue, braked, out_of_tissue_or_braked
-  std::optional<double> drift_max_mm;    // probe travel from detection to the end
+  std::optional<std::string> probe_end;       // out_of_tissue, braked, out_of_tissue_or_braked
+  std::optional<double> drift_max_mm;         // probe travel from detection to the end
   std::optional<double> min_contact_force_n;  // the scan really was in contact (peak)
   std::optional<double> hold_error_max_rad;   // joint hold error at the end
   std::optional<int> mesh_swapped;

@@ -7,6 +7,7 @@
 
 #include "board/board_error.hpp"
 #include "board/yaml_field.hpp"
+#include "control/safety/safety_types.hpp"
 
 namespace ius::harness {
 
@@ -39,18 +40,20 @@ std::string yamlText(const YAML::Node& node) {
 
 const std::vector<std::string> kSafetyStates{"normal", "retreat", "stop1", "stop0"};
 const std::vector<std::string> kProbeEnds{"out_of_tissue", "braked", "out_of_tissue_or_braked"};
-const std::vector<std::string> kWatches{
-    "contact_force_warn", "contact_force", "total_force", "probe_speed",  "joint_position",
-    "joint_velocity",     "joint_torque",  "workspace",   "keep_out",     "penetration",
-    "orientation",        "joints_age",    "joint_lost",  "ft_age",       "mesh_age",
-    "command_age",        "overrun",       "non_finite",  "ft_saturated", "operator_stop",
-    "drive_disabled"};
+// Every watch the monitor has, by its logged name (the monitor's own list: one source).
+const std::vector<std::string> kWatches = [] {
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < ius::safety::kWatchCount; ++i) {
+    names.push_back(ius::safety::toString(static_cast<ius::safety::Watch>(i)));
+  }
+  return names;
+}();
 // Faults that act on one joint's drive.
-const std::vector<std::string> kJointFaults{"drive_silent", "drive_fault",  "encoder_jump",
+const std::vector<std::string> kJointFaults{"drive_silent", "drive_fault", "encoder_jump",
                                             "encoder_stuck", "encoder_stale"};
 const std::vector<std::string> kMeshKinds{
-    "dome",  "nan",    "bad_index", "wrong_size", "torn",  "flipped",    "wall",
-    "tiny",  "closed", "soup",      "wrong_units", "pieces", "moved_far", "writer_restart"};
+    "dome",   "nan",  "bad_index",   "wrong_size", "torn",      "flipped",        "wall",  "tiny",
+    "closed", "soup", "wrong_units", "pieces",     "moved_far", "writer_restart", "raised"};
 
 void readStep(const YamlField& f, Mode mode, Step& step) {
   f.allowKeys({"at", "command", "fault", "joint", "value", "for", "axis", "detail", "count",
@@ -65,8 +68,8 @@ void readStep(const YamlField& f, Mode mode, Step& step) {
     step.command = command->text();
     if (step.command.empty()) command->fail("an operator command line");
   } else {
-    const std::vector<std::string>& known = mode == Mode::kLockstep ? lockstepFaults()
-                                                                    : processFaults();
+    const std::vector<std::string>& known =
+        mode == Mode::kLockstep ? lockstepFaults() : processFaults();
     step.fault = fault->text();
     if (!contains(known, step.fault)) {
       fault->fail(std::string("one of the ") + toString(mode) + " faults: " + joined(known));
@@ -81,8 +84,8 @@ void readStep(const YamlField& f, Mode mode, Step& step) {
   if (auto axis = f.find("axis")) step.axis = axis->oneOf({"fx", "fy", "fz", "tx", "ty", "tz"});
   if (auto detail = f.find("detail")) step.detail = detail->text();
   if (step.fault == "mesh_publish" && !contains(kMeshKinds, step.detail)) {
-    (f.find("detail") ? *f.find("detail") : f).fail("a mesh 'detail': one of " +
-                                                     joined(kMeshKinds));
+    (f.find("detail") ? *f.find("detail") : f)
+        .fail("a mesh 'detail': one of " + joined(kMeshKinds));
   }
   if (auto count = f.find("count")) step.count = static_cast<int>(count->integerIn(1, 100000));
   if (auto reply = f.find("reply")) {
@@ -114,12 +117,29 @@ void readEvents(const YamlField& f, std::vector<EventExpectation>& out) {
 }
 
 void readExpect(const YamlField& f, Expectations& e) {
-  f.allowKeys({"peak_force_factor", "detect_within_cycles", "reaction_within_cycles",
-               "safe_within_cycles", "events", "final_safety", "probe_end", "drift_max_mm",
-               "min_contact_force_n", "hold_error_max_rad", "mesh_swapped", "mesh_rejected",
-               "mesh_error_contains", "board_error_contains", "can_lost_min",
-               "rss_growth_max_kb", "warmup_s", "status_contains", "control_stdout_contains",
-               "control_stderr_contains", "control_stdout_absent", "control_exit", "sim_brakes",
+  f.allowKeys({"peak_force_factor",
+               "detect_within_cycles",
+               "reaction_within_cycles",
+               "safe_within_cycles",
+               "events",
+               "final_safety",
+               "probe_end",
+               "drift_max_mm",
+               "min_contact_force_n",
+               "hold_error_max_rad",
+               "mesh_swapped",
+               "mesh_rejected",
+               "mesh_error_contains",
+               "board_error_contains",
+               "can_lost_min",
+               "rss_growth_max_kb",
+               "warmup_s",
+               "status_contains",
+               "control_stdout_contains",
+               "control_stderr_contains",
+               "control_stdout_absent",
+               "control_exit",
+               "sim_brakes",
                "control_exit_within_s"});
   if (auto v = f.find("peak_force_factor")) e.peak_force_factor = v->positive();
   if (auto v = f.find("detect_within_cycles"))
@@ -142,7 +162,8 @@ void readExpect(const YamlField& f, Expectations& e) {
   if (auto v = f.find("min_contact_force_n")) e.min_contact_force_n = v->nonNegative();
   if (auto v = f.find("hold_error_max_rad")) e.hold_error_max_rad = v->positive();
   if (auto v = f.find("mesh_swapped")) e.mesh_swapped = static_cast<int>(v->integerIn(0, 1000000));
-  if (auto v = f.find("mesh_rejected")) e.mesh_rejected = static_cast<int>(v->integerIn(0, 1000000));
+  if (auto v = f.find("mesh_rejected"))
+    e.mesh_rejected = static_cast<int>(v->integerIn(0, 1000000));
   if (auto v = f.find("mesh_error_contains")) e.mesh_error_contains = texts(*v);
   if (auto v = f.find("board_error_contains")) e.board_error_contains = texts(*v);
   if (auto v = f.find("can_lost_min")) e.can_lost_min = v->integerIn(0, 1L << 40);
@@ -193,15 +214,19 @@ void readBoard(const YamlField& f, Scenario& s, const YAML::Node& raw) {
       s.board_edits.push_back(edit);
     }
   }
-  if (auto tissue = f.find("tissue")) s.coarse_tissue = tissue->oneOf({"coarse", "board"}) ==
-                                                        std::string("coarse");
+  if (auto tissue = f.find("tissue"))
+    s.coarse_tissue = tissue->oneOf({"coarse", "board"}) == std::string("coarse");
 }
 
 }  // namespace
 
-const char* toString(Mode mode) { return mode == Mode::kLockstep ? "lockstep" : "processes"; }
+const char* toString(Mode mode) {
+  return mode == Mode::kLockstep ? "lockstep" : "processes";
+}
 
-bool Scenario::hasTag(const std::string& tag) const { return contains(tags, tag); }
+bool Scenario::hasTag(const std::string& tag) const {
+  return contains(tags, tag);
+}
 
 const std::vector<std::string>& lockstepFaults() {
   static const std::vector<std::string> faults{
@@ -223,9 +248,10 @@ const std::vector<std::string>& lockstepFaults() {
 
 const std::vector<std::string>& processFaults() {
   static const std::vector<std::string> faults{
-      "sigterm_control", "sigint_control", "kill9_control", "kill9_sim",   "sigterm_sim",
-      "restart_control", "stop_keepalive", "socket_malformed", "socket_out_of_range",
-      "socket_flood",    "socket_slow_reader", "socket_idle",   "mesh_corrupt"};
+      "sigterm_control",     "sigint_control",  "kill9_control",      "kill9_sim",
+      "sigterm_sim",         "restart_control", "stop_keepalive",     "socket_malformed",
+      "socket_out_of_range", "socket_flood",    "socket_slow_reader", "socket_idle",
+      "mesh_corrupt"};
   return faults;
 }
 
@@ -250,7 +276,8 @@ Scenario loadScenario(const std::filesystem::path& file) {
                  ? Mode::kLockstep
                  : Mode::kProcesses;
     if (auto tags = root.find("tags")) s.tags = texts(*tags);
-    if (auto seed = root.find("seed")) s.seed = static_cast<std::uint64_t>(seed->integerIn(0, 1L << 40));
+    if (auto seed = root.find("seed"))
+      s.seed = static_cast<std::uint64_t>(seed->integerIn(0, 1L << 40));
     if (auto b = root.find("board")) readBoard(*b, s, document["board"]);
     s.duration_s = root.at("duration_s").positive();
     if (auto order = root.find("start_order")) s.start_order = order->oneOf({"normal", "reversed"});

@@ -1,0 +1,12 @@
+description: "In contact, every frame delayed by 1 ms (under the 3 ms joint age): no safety event, contact held."
+mode: lockstep
+duration_s: 5
+timeline:
+  - {at: 0.3, command: reset, reply: "ok reset"}
+  - {at: 0.4, command: hold, reply: "ok hold"}
+  - {at: 0.8, command: "contact -0.004", reply: "ok contact"}
+  - {at: 2.0, fault: can_delay, value: 0.001}
+expect:
+  events: []
+  final_safety: normal
+  min_contact_force_n: 0.3

@@ -1,0 +1,263 @@
+description: "Item 8 soak: 30 simulated minutes of scanning in contact (a raster every 10 s) with 1% random CAN loss on every control-side port and the mesh republished every 30 s: no safety fault, the loss counted, RSS growth under 1 MB after a 3-minute warm-up (six mesh swaps)."
+mode: lockstep
+tags: [soak]
+seed: 11
+board:
+  # 1% loss on every control-side port: a joint's feedback misses a period with p ~ 0.02 (its
+  # SYNC or its TPDO), five in a row ~ 3e-9 per cycle, so 6 ms joint and 8 ms F/T ages hold for
+  # 30 minutes at 7 joints (expected trips ~0.04); the 3 ms default would (rightly) stop.
+  set: {limits.input_age: {joints_s: 0.006, ft_s: 0.008, command_s: 0.5}}
+duration_s: 1800
+timeline:
+  - {at: 0.05, fault: can_drop, value: 0.01}
+  - {at: 0.1, fault: mesh_publish, detail: dome}
+  - {at: 0.3, command: reset, reply: "ok reset"}
+  - {at: 0.4, command: hold, reply: "ok hold"}
+  - {at: 0.8, command: "contact -0.004", reply: "ok contact"}
+  - {at: 4.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 14.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 24.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 34.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 44.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 54.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 64.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 74.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 84.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 94.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 104.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 114.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 124.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 134.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 144.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 154.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 164.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 174.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 184.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 194.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 204.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 214.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 224.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 234.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 244.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 254.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 264.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 274.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 284.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 294.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 304.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 314.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 324.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 334.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 344.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 354.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 364.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 374.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 384.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 394.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 404.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 414.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 424.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 434.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 444.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 454.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 464.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 474.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 484.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 494.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 504.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 514.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 524.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 534.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 544.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 554.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 564.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 574.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 584.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 594.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 604.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 614.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 624.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 634.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 644.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 654.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 664.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 674.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 684.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 694.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 704.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 714.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 724.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 734.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 744.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 754.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 764.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 774.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 784.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 794.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 804.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 814.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 824.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 834.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 844.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 854.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 864.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 874.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 884.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 894.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 904.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 914.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 924.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 934.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 944.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 954.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 964.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 974.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 984.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 994.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1004.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1014.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1024.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1034.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1044.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1054.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1064.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1074.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1084.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1094.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1104.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1114.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1124.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1134.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1144.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1154.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1164.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1174.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1184.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1194.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1204.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1214.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1224.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1234.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1244.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1254.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1264.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1274.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1284.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1294.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1304.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1314.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1324.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1334.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1344.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1354.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1364.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1374.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1384.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1394.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1404.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1414.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1424.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1434.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1444.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1454.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1464.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1474.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1484.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1494.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1504.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1514.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1524.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1534.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1544.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1554.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1564.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1574.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1584.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1594.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1604.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1614.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1624.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1634.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1644.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1654.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1664.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1674.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1684.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1694.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1704.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1714.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1724.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1734.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1744.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1754.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1764.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1774.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1784.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 1794.0, command: "raster -0.005 -0.004 0.01 0.004 0.002 0.005", reply: "ok raster"}
+  - {at: 30.0, fault: mesh_publish, detail: dome}
+  - {at: 60.0, fault: mesh_publish, detail: dome}
+  - {at: 90.0, fault: mesh_publish, detail: dome}
+  - {at: 120.0, fault: mesh_publish, detail: dome}
+  - {at: 150.0, fault: mesh_publish, detail: dome}
+  - {at: 180.0, fault: mesh_publish, detail: dome}
+  - {at: 210.0, fault: mesh_publish, detail: dome}
+  - {at: 240.0, fault: mesh_publish, detail: dome}
+  - {at: 270.0, fault: mesh_publish, detail: dome}
+  - {at: 300.0, fault: mesh_publish, detail: dome}
+  - {at: 330.0, fault: mesh_publish, detail: dome}
+  - {at: 360.0, fault: mesh_publish, detail: dome}
+  - {at: 390.0, fault: mesh_publish, detail: dome}
+  - {at: 420.0, fault: mesh_publish, detail: dome}
+  - {at: 450.0, fault: mesh_publish, detail: dome}
+  - {at: 480.0, fault: mesh_publish, detail: dome}
+  - {at: 510.0, fault: mesh_publish, detail: dome}
+  - {at: 540.0, fault: mesh_publish, detail: dome}
+  - {at: 570.0, fault: mesh_publish, detail: dome}
+  - {at: 600.0, fault: mesh_publish, detail: dome}
+  - {at: 630.0, fault: mesh_publish, detail: dome}
+  - {at: 660.0, fault: mesh_publish, detail: dome}
+  - {at: 690.0, fault: mesh_publish, detail: dome}
+  - {at: 720.0, fault: mesh_publish, detail: dome}
+  - {at: 750.0, fault: mesh_publish, detail: dome}
+  - {at: 780.0, fault: mesh_publish, detail: dome}
+  - {at: 810.0, fault: mesh_publish, detail: dome}
+  - {at: 840.0, fault: mesh_publish, detail: dome}
+  - {at: 870.0, fault: mesh_publish, detail: dome}
+  - {at: 900.0, fault: mesh_publish, detail: dome}
+  - {at: 930.0, fault: mesh_publish, detail: dome}
+  - {at: 960.0, fault: mesh_publish, detail: dome}
+  - {at: 990.0, fault: mesh_publish, detail: dome}
+  - {at: 1020.0, fault: mesh_publish, detail: dome}
+  - {at: 1050.0, fault: mesh_publish, detail: dome}
+  - {at: 1080.0, fault: mesh_publish, detail: dome}
+  - {at: 1110.0, fault: mesh_publish, detail: dome}
+  - {at: 1140.0, fault: mesh_publish, detail: dome}
+  - {at: 1170.0, fault: mesh_publish, detail: dome}
+  - {at: 1200.0, fault: mesh_publish, detail: dome}
+  - {at: 1230.0, fault: mesh_publish, detail: dome}
+  - {at: 1260.0, fault: mesh_publish, detail: dome}
+  - {at: 1290.0, fault: mesh_publish, detail: dome}
+  - {at: 1320.0, fault: mesh_publish, detail: dome}
+  - {at: 1350.0, fault: mesh_publish, detail: dome}
+  - {at: 1380.0, fault: mesh_publish, detail: dome}
+  - {at: 1410.0, fault: mesh_publish, detail: dome}
+  - {at: 1440.0, fault: mesh_publish, detail: dome}
+  - {at: 1470.0, fault: mesh_publish, detail: dome}
+  - {at: 1500.0, fault: mesh_publish, detail: dome}
+  - {at: 1530.0, fault: mesh_publish, detail: dome}
+  - {at: 1560.0, fault: mesh_publish, detail: dome}
+  - {at: 1590.0, fault: mesh_publish, detail: dome}
+  - {at: 1620.0, fault: mesh_publish, detail: dome}
+  - {at: 1650.0, fault: mesh_publish, detail: dome}
+  - {at: 1680.0, fault: mesh_publish, detail: dome}
+  - {at: 1710.0, fault: mesh_publish, detail: dome}
+  - {at: 1740.0, fault: mesh_publish, detail: dome}
+  - {at: 1770.0, fault: mesh_publish, detail: dome}
+expect:
+  events: []
+  final_safety: normal
+  min_contact_force_n: 0.3
+  can_lost_min: 1
+  mesh_rejected: 0
+  rss_growth_max_kb: 1024
+  warmup_s: 180
