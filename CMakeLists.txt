@@ -42,8 +42,9 @@ if(IUS_FUZZ)
     message(FATAL_ERROR "IUS_FUZZ needs clang (CXX=clang++-14): libFuzzer is part of clang")
   endif()
   # Every library gets the coverage instrumentation; only the fuzz mains link libFuzzer's main.
+  # -Werror is tuned for GCC (the shipped compiler): clang-only warnings stay warnings here.
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
-                      -fno-sanitize-recover=all)
+                      -fno-sanitize-recover=all -Wno-error)
   add_link_options(-fsanitize=address,undefined)
   add_compile_definitions(IUS_FUZZ=1)
 endif()

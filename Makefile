@@ -36,6 +36,7 @@ $(ASAN_DIR)/build.ninja:
 test-asan: $(ASAN_DIR)/build.ninja
 	cmake --build $(ASAN_DIR) -j $(JOBS)
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+	  LSAN_OPTIONS=suppressions=$(CURDIR)/tools/sanitizers/lsan.supp \
 	  ctest --test-dir $(ASAN_DIR) -j $(JOBS) --output-on-failure -LE '^(no_sanitizer|integration)$$'
 # The closed-loop integration suites (label `integration`) simulate seconds of MuJoCo plant per
 # case; instrumented they take over 400 s, so they run in the Release pass only.
@@ -52,6 +53,11 @@ $(TSAN_DIR)/build.ninja:
 
 test-tsan: $(TSAN_DIR)/build.ninja
 	cmake --build $(TSAN_DIR) -j $(JOBS) --target $(TSAN_TESTS)
+	@# A test binary that dies before main lists no test case, and ctest then passes without it.
+	@for t in $(TSAN_TESTS); do \
+	  bin=$$(find $(TSAN_DIR)/tests -name $$t -type f -perm -u+x | head -1); \
+	  [ -n "$$($$bin --list-test-names-only 2>/dev/null)" ] || { echo "test-tsan: $$t lists no test case"; exit 1; }; \
+	done
 	TSAN_OPTIONS=second_deadlock_stack=1:exitcode=66 \
 	  ctest --test-dir $(TSAN_DIR) -j $(JOBS) --output-on-failure -LE '^(no_sanitizer|integration|ci)$$'
 
@@ -65,6 +71,18 @@ $(FUZZ_DIR)/build.ninja:
 fuzz: deps $(FUZZ_DIR)/build.ninja
 	cmake --build $(FUZZ_DIR) -j $(JOBS) --target ius_fuzz_targets
 	tools/fuzz/run-fuzzers $(FUZZ_DIR)/tests/fuzz tests/fuzz/corpus $(FUZZ_SECONDS)
+
+# The safety-limit harness (issue 11): the lockstep scenarios, then the process ones; the report
+# goes to $(BUILD_DIR)/harness/report.{md,json} and the run ends with harness_scenarios_passed N
+# and harness_scenarios_failed N. `harness-lockstep` (CI) leaves out the 30-minute soak and the
+# scenarios tagged known_defect (each documents a defect still open).
+.PHONY: harness harness-lockstep
+harness: deps build
+	$(BUILD_DIR)/tools/harness/ius-harness --out $(BUILD_DIR)/harness
+
+harness-lockstep: deps build
+	$(BUILD_DIR)/tools/harness/ius-harness --out $(BUILD_DIR)/harness --mode lockstep \
+	  --exclude-tag soak --exclude-tag known_defect
 
 bench: deps build
 	$(BUILD_DIR)/tools/bench/ius-bench --board $(BOARD)

@@ -1,7 +1,7 @@
 add_subdirectory(support)
 # Test folders mirror src/; each is added when it has a CMakeLists.txt.
 set(IUS_TEST_DIRS board geometry model surface controller safety runtime can canopen ft camera ipc sim perception
-                  apps integration)
+                  apps integration harness regression)
 foreach(dir ${IUS_TEST_DIRS})
   if(IUS_ONLY_TESTS AND NOT dir IN_LIST IUS_ONLY_TESTS)
     continue()

@@ -1,6 +1,7 @@
 #include "geometry/ply_io.hpp"
 
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -271,7 +272,8 @@ std::optional<std::string> readPly(const std::string& path, TriangleMesh& mesh,
         if (p.is_list) {
           double count_value = 0;
           if (!reader.read(p.count_type, count_value)) return item + ": unexpected end of data";
-          if (count_value < 0 || count_value > 255) {
+          // NaN fails every comparison: the check is written to hold only for a real count.
+          if (!(count_value >= 0 && count_value <= 255 && count_value == std::floor(count_value))) {
             return item + ": list length " + std::to_string(count_value) + " is invalid";
           }
           const int count = static_cast<int>(count_value);
@@ -279,6 +281,11 @@ std::optional<std::string> readPly(const std::string& path, TriangleMesh& mesh,
           for (int j = 0; j < count; ++j) {
             double value = 0;
             if (!reader.read(p.value_type, value)) return item + ": unexpected end of data";
+            // An index must be a whole number an int holds (a cast of anything else is undefined).
+            if (!(value >= 0 && value <= 2147483647.0 && value == std::floor(value))) {
+              return item + "[" + std::to_string(j) + "] = " + std::to_string(value) +
+                     " is not a vertex index";
+            }
             polygon.push_back(static_cast<int>(value));
           }
           if (is_face && static_cast<int>(k) == index_property) {

@@ -34,7 +34,8 @@ void decodePdos(const can::Frame& frame) {
   const DriveState state = decodeStatusword(sample.statusword);
   (void)driveStateName(state);
   std::uint16_t controlword = 0;
-  for (const DriveGoal goal : {DriveGoal::kDisabled, DriveGoal::kOperationEnabled, DriveGoal::kQuickStop}) {
+  for (const DriveGoal goal :
+       {DriveGoal::kDisabled, DriveGoal::kOperationEnabled, DriveGoal::kQuickStop}) {
     controlword = nextControlword(state, goal, (sample.statusword & 1u) != 0, controlword);
   }
   if (frame.size() >= 2) {

@@ -31,7 +31,8 @@ void checkAccepted(const runtime::Command& c, const runtime::CommandLimits& l) {
   const double extent = l.raster_extent_max_m;
   switch (c.type) {
     case runtime::CommandType::kMoveJoints:
-      for (int i = 0; i < 7; ++i) require(within(c.joints_rad[i], l.joint_min_rad[i], l.joint_max_rad[i]));
+      for (int i = 0; i < 7; ++i)
+        require(within(c.joints_rad[i], l.joint_min_rad[i], l.joint_max_rad[i]));
       require(within(c.duration_s, 0.0, l.move_duration_max_s) && c.duration_s > 0.0);
       break;
     case runtime::CommandType::kApproach:

@@ -1,8 +1,8 @@
 #pragma once
 // Shared helpers of the libFuzzer targets: reading typed fields from the fuzz input, CAN frames
 // decoded from it, an in-memory CAN port pair and a scratch directory. Each target defines
-// LLVMFuzzerTestOneInput; the same sources build with gcc into ius-fuzz-replay-<target> (a main
-// that feeds files to it), so every crash input replays in the normal test build.
+// LLVMFuzzerTestOneInput; what a target finds is replayed through the same entry point by a Catch2
+// test in tests/regression (gcc, the normal and the ASan builds).
 #include <unistd.h>
 
 #include <cstddef>
@@ -99,8 +99,7 @@ class QueuePort final : public can::Port {
 // A directory of this process, made once and removed at exit.
 inline const std::filesystem::path& scratchDir() {
   static const std::filesystem::path dir = [] {
-    std::string pattern =
-        (std::filesystem::temp_directory_path() / "ius-fuzz-XXXXXX").string();
+    std::string pattern = (std::filesystem::temp_directory_path() / "ius-fuzz-XXXXXX").string();
     if (mkdtemp(pattern.data()) == nullptr) std::abort();
     static std::filesystem::path removed_at_exit = pattern;
     std::atexit([] {

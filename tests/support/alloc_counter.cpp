@@ -47,8 +47,8 @@ inline void noteAllocation() {
 }
 }  // namespace
 
-#if defined(__SANITIZE_ADDRESS__)
-// Declared here: GCC's libasan provides it, but Debian ships the header only with clang.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+// Declared here: GCC's libasan and libtsan provide it, but Debian ships the header only with clang.
 extern "C" int __sanitizer_install_malloc_and_free_hooks(
     void (*malloc_hook)(const volatile void*, std::size_t), void (*free_hook)(const volatile void*));
 

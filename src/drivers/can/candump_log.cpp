@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <charconv>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
@@ -72,14 +73,24 @@ std::optional<LogEntry> parseCandumpLine(std::string_view line, std::string* err
   if (dot == std::string_view::npos)
     return failParse(error, "timestamp '" + std::string(stamp) + "' has no '.'");
   long long sec = 0, frac = 0;
+  const std::string_view sec_text = stamp.substr(0, dot);
   const std::string_view frac_text = stamp.substr(dot + 1);
-  if (std::from_chars(stamp.data(), stamp.data() + dot, sec).ec != std::errc() ||
-      frac_text.empty() || frac_text.size() > 9 ||
-      std::from_chars(frac_text.data(), frac_text.data() + frac_text.size(), frac).ec !=
-          std::errc()) {
+  // Both parts whole unsigned decimals ("12x.5y" and "-1.5" are not timestamps).
+  const auto whole = [](std::string_view text, long long& value) {
+    if (text.empty() || text.front() == '-' || text.front() == '+') return false;
+    const auto parsed = std::from_chars(text.data(), text.data() + text.size(), value);
+    return parsed.ec == std::errc() && parsed.ptr == text.data() + text.size();
+  };
+  if (!whole(sec_text, sec) || frac_text.size() > 9 || !whole(frac_text, frac)) {
     return failParse(error, "timestamp '" + std::string(stamp) + "' is not <seconds>.<fraction>");
   }
   for (std::size_t i = frac_text.size(); i < 9; ++i) frac *= 10;
+  // In int64 nanoseconds: at most 9223372036.854775807 s.
+  constexpr long long kMaxSeconds = INT64_MAX / 1000000000;
+  if (sec > kMaxSeconds || (sec == kMaxSeconds && frac > INT64_MAX % 1000000000)) {
+    return failParse(error, "timestamp '" + std::string(stamp) +
+                                "' is beyond the int64 nanosecond range (9223372036.854775807 s)");
+  }
   std::string_view rest = line.substr(close + 1);
   while (!rest.empty() && rest.front() == ' ') rest.remove_prefix(1);
   const auto space = rest.find(' ');
