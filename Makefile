@@ -21,9 +21,12 @@ $(BUILD_DIR)/build.ninja:
 build: $(BUILD_DIR)/build.ninja
 	cmake --build $(BUILD_DIR) -j $(JOBS)
 
+# Release tests, the lockstep safety-limit harness, then the ASan+UBSan and TSan passes.
 test: deps
 	$(MAKE) test-release
+	$(MAKE) harness-lockstep
 	$(MAKE) test-asan
+	$(MAKE) test-tsan
 
 test-release: build
 	ctest --test-dir $(BUILD_DIR) -j $(JOBS) --output-on-failure
