@@ -74,6 +74,15 @@ TEST_CASE("Every candump line the fuzzer crashed on parses or is refused cleanly
       std::string error;
       const auto entry = can::parseCandumpLine(line, &error);
       CHECK(entry.has_value() == error.empty());
+      if (entry) {  // what is accepted is written back as the same frame
+        const std::string again = can::formatCandumpLine(entry->frame, entry->interface);
+        std::string again_error;
+        const auto reparsed = can::parseCandumpLine(again, &again_error);
+        INFO("written back: " << again << " " << again_error);
+        REQUIRE(reparsed.has_value());
+        CHECK(reparsed->frame.raw.can_id == entry->frame.raw.can_id);
+        CHECK(reparsed->frame.raw.len == entry->frame.raw.len);
+      }
       ++lines;
     }
   }
@@ -145,4 +154,25 @@ TEST_CASE("A URDF joint that is its own parent is refused without a leak",
   spec.urdf_path = path.string();
   CHECK_THROWS_AS(model::buildModel(spec), model::ModelError);
   std::filesystem::remove(path);
+}
+
+// The fuzzer's candump_line crash a6e0985: an 8-digit id 63124857 carries the RTR (0x40000000)
+// and error (0x20000000) flag bits in its text; it was taken as an error frame with RTR set,
+// which is written back as another frame. Flag bits in an id's text are refused.
+TEST_CASE("A candump id with flag bits in its text is refused naming the id",
+          "[fuzz_regression][candump]") {
+  for (const char* line : {"(1.000000) can0 63124857#DEA0", "(1.000000) can0 E0000001#11",
+                           "(1.000000) can0 20000004#R"}) {
+    INFO(line);
+    std::string error;
+    CHECK_FALSE(can::parseCandumpLine(line, &error).has_value());
+    CHECK_FALSE(error.empty());
+  }
+  std::string error;
+  const auto extended = can::parseCandumpLine("(1.000000) can0 1FFFFFFF#11", &error);
+  REQUIRE(extended.has_value());
+  CHECK(extended->frame.raw.can_id == (0x1FFFFFFFu | CAN_EFF_FLAG));
+  const auto error_frame = can::parseCandumpLine("(1.000000) can0 20000004#0000000000000000", &error);
+  REQUIRE(error_frame.has_value());
+  CHECK(error_frame->frame.isError());
 }

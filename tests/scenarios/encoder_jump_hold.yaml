@@ -6,7 +6,7 @@ timeline:
   - {at: 0.4, command: hold, reply: "ok hold"}
   - {at: 1.5, fault: encoder_jump, joint: 1, value: 0.05}
 expect:
-  final_safety: stop1
+  final_safety: stop0  # the jump is a feedback fault: position moved without velocity
   reaction_within_cycles: 2
   probe_end: out_of_tissue_or_braked
   drift_max_mm: 30

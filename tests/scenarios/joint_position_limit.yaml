@@ -8,8 +8,8 @@ timeline:
   - {at: 0.8, command: "move_joints 0 -0.785 0 -2.356 0 1.571 3.2 5", reply: "error move_joints: q7 = 3.2", state_unchanged: true}
   - {at: 1.0, fault: encoder_jump, joint: 7, value: 2.2}
 expect:
-  events: [joint_position, probe_speed]
-  final_safety: stop1
+  events: [joint_position, joint_feedback]
+  final_safety: stop0  # the jump itself is then caught as a feedback fault (category 0)
   detect_within_cycles: 2
   reaction_within_cycles: 2
   safe_within_cycles: 320

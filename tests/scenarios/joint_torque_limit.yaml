@@ -8,5 +8,5 @@ timeline:
   - {at: 0.4, command: hold, reply: "ok hold"}
   - {at: 1.5, fault: encoder_jump, joint: 4, value: 0.1, for: 0.3}
 expect:
-  final_safety: stop1
+  final_safety: stop0  # the encoder jump is then caught as a feedback fault
   probe_end: out_of_tissue_or_braked

@@ -8,6 +8,6 @@ timeline:
   - {at: 0.4, command: hold, reply: "ok hold"}
   - {at: 1.5, fault: encoder_jump, joint: 1, value: 0.02}
 expect:
-  final_safety: stop1
+  final_safety: stop0  # the jump is then caught as a feedback fault (category 0)
   reaction_within_cycles: 2
   probe_end: out_of_tissue_or_braked

@@ -8,7 +8,7 @@ timeline:
   - {at: 0.8, command: "contact -0.004", reply: "ok contact"}
   - {at: 3.0, fault: encoder_jump, joint: 6, value: 0.4}
 expect:
-  final_safety: stop1
+  final_safety: stop0  # the jump is then caught as a feedback fault (category 0)
   detect_within_cycles: 2
   reaction_within_cycles: 2
   probe_end: out_of_tissue_or_braked

@@ -117,7 +117,20 @@ std::optional<LogEntry> parseCandumpLine(std::string_view line, std::string* err
                        "standard id " + std::string(text.substr(0, hash)) + " exceeds 0x7FF");
     frame.raw.can_id = id;
   } else if (hash == 8) {
-    frame.raw.can_id = (id & CAN_ERR_FLAG) ? id : ((id & CAN_EFF_MASK) | CAN_EFF_FLAG);
+    // An 8-digit id is an extended id, or an error frame (0x20000000 | its class bits); the RTR
+    // and EFF flag bits are never part of the text (candump writes RTR as 'R').
+    const std::string id_text(text.substr(0, hash));
+    if ((id & CAN_ERR_FLAG) != 0) {
+      if ((id & ~(CAN_ERR_FLAG | CAN_ERR_MASK)) != 0) {
+        return failParse(error, "error frame id " + id_text + " has bits beyond 0x3FFFFFFF");
+      }
+      frame.raw.can_id = id;
+    } else {
+      if (id > CAN_EFF_MASK) {
+        return failParse(error, "extended id " + id_text + " exceeds 0x1FFFFFFF");
+      }
+      frame.raw.can_id = id | CAN_EFF_FLAG;
+    }
   } else {
     return failParse(error,
                      "id '" + std::string(text.substr(0, hash)) + "' must have 3 or 8 hex digits");
@@ -132,6 +145,7 @@ std::optional<LogEntry> parseCandumpLine(std::string_view line, std::string* err
     data.remove_prefix(2);
     max_len = kFdMaxLen;
   } else if (!data.empty() && (data.front() == 'R' || data.front() == 'r')) {
+    if (frame.isError()) return failParse(error, "an error frame cannot be a remote frame");
     frame.raw.can_id |= CAN_RTR_FLAG;
     if (data.size() > 1) {
       const int len = hexValue(data[1]);
