@@ -7,8 +7,8 @@
 #include <string>
 
 #include "apps/control/can_robot_io.hpp"
-#include "control/core/control_core.hpp"
 #include "board/board.hpp"
+#include "control/core/control_core.hpp"
 #include "control/runtime/command_result.hpp"
 #include "control/surface/surface_slot.hpp"
 #include "drivers/can/clock.hpp"

@@ -169,9 +169,9 @@ TEST_CASE("rig: applying operator commands allocates nothing (the RT thread does
   fast.duration_s = 0.001;
   std::size_t allocations = 0;
   core::ApplyOutcome outcome;
-  for (const runtime::Command& c : {move, fast, command(runtime::CommandType::kContact, -0.004),
-                                    command(runtime::CommandType::kHold),
-                                    command(runtime::CommandType::kStop)}) {
+  for (const runtime::Command& c :
+       {move, fast, command(runtime::CommandType::kContact, -0.004),
+        command(runtime::CommandType::kHold), command(runtime::CommandType::kStop)}) {
     allocations += testing::countAllocations([&] { outcome = rig.core().apply(c); });
   }
   CHECK(allocations == 0);

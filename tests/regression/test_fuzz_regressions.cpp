@@ -172,7 +172,8 @@ TEST_CASE("A candump id with flag bits in its text is refused naming the id",
   const auto extended = can::parseCandumpLine("(1.000000) can0 1FFFFFFF#11", &error);
   REQUIRE(extended.has_value());
   CHECK(extended->frame.raw.can_id == (0x1FFFFFFFu | CAN_EFF_FLAG));
-  const auto error_frame = can::parseCandumpLine("(1.000000) can0 20000004#0000000000000000", &error);
+  const auto error_frame =
+      can::parseCandumpLine("(1.000000) can0 20000004#0000000000000000", &error);
   REQUIRE(error_frame.has_value());
   CHECK(error_frame->frame.isError());
 }

@@ -3,8 +3,8 @@
 #include <sys/syscall.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <algorithm>
+#include <atomic>
 #include <cstdlib>
 
 namespace {
@@ -49,11 +49,14 @@ inline void noteAllocation() {
 
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 // Declared here: GCC's libasan and libtsan provide it, but Debian ships the header only with clang.
-extern "C" int __sanitizer_install_malloc_and_free_hooks(
-    void (*malloc_hook)(const volatile void*, std::size_t), void (*free_hook)(const volatile void*));
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*,
+                                                                             std::size_t),
+                                                         void (*free_hook)(const volatile void*));
 
 namespace {
-void onSanitizerMalloc(const volatile void*, std::size_t) { noteAllocation(); }
+void onSanitizerMalloc(const volatile void*, std::size_t) {
+  noteAllocation();
+}
 void onSanitizerFree(const volatile void*) {}
 const int g_hooks_installed =
     __sanitizer_install_malloc_and_free_hooks(onSanitizerMalloc, onSanitizerFree);
@@ -109,7 +112,9 @@ AllocationCensus::AllocationCensus() {
   g_census_generation.fetch_add(1);
   g_census_active.store(true);
 }
-AllocationCensus::~AllocationCensus() { g_census_active.store(false); }
+AllocationCensus::~AllocationCensus() {
+  g_census_active.store(false);
+}
 int AllocationCensus::threadCount() const {
   return std::min(g_census_threads.load(), kMaxThreads);
 }
@@ -122,10 +127,18 @@ std::size_t AllocationCensus::allocationsOf(long tid) const {
   }
   return 0;
 }
-std::size_t AllocationCensus::overflow() const { return g_census_overflow.load(); }
+std::size_t AllocationCensus::overflow() const {
+  return g_census_overflow.load();
+}
 
-AllocationCounter::AllocationCounter() : start_(t_allocations) { ++t_active_counters; }
-AllocationCounter::~AllocationCounter() { --t_active_counters; }
-std::size_t AllocationCounter::count() const { return t_allocations - start_; }
+AllocationCounter::AllocationCounter() : start_(t_allocations) {
+  ++t_active_counters;
+}
+AllocationCounter::~AllocationCounter() {
+  --t_active_counters;
+}
+std::size_t AllocationCounter::count() const {
+  return t_allocations - start_;
+}
 
 }  // namespace ius::testing

@@ -1,6 +1,5 @@
 #include "apps/control/control_loop.hpp"
 
-
 namespace ius::apps {
 
 ControlLoop::ControlLoop(const board::Board& board, runtime::CycleTrigger& trigger,

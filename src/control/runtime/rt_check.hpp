@@ -1,5 +1,5 @@
 #pragma once
-// `ius-control --check-rt` and the RT part of the start-up checks (apps/checks): what on this
+// The RT part of the start-up checks (`ius-control --check`, apps/checks): what on this
 // machine helps or hurts the RT loop. The inputs are the texts of a few kernel files, two rlimits
 // and a SCHED_FIFO probe (readRtCheckInputs gathers them); evaluating them is pure, so the
 // parsers are tested on sample file contents.

@@ -3,7 +3,7 @@
 // with its stack prefaulted, after the process memory was locked. Each step that the system
 // refuses (no CAP_SYS_NICE, RLIMIT_RTPRIO 0, CPU not present, RLIMIT_MEMLOCK too small) is
 // degraded to a clear warning rather than a failure, so development machines still run; the
-// report says what was and was not applied, and --check-rt says why.
+// report says what was and was not applied, and --check says why.
 #include <atomic>
 #include <cstddef>
 #include <functional>

@@ -80,10 +80,10 @@ JointVector clampToLimits(const JointVector& tau, const JointVector& limit) {
 
 const char* toString(Watch watch) {
   static constexpr const char* kNames[] = {
-      "contact_force_warn", "contact_force", "total_force", "probe_speed",  "joint_position",
-      "joint_velocity",     "joint_torque",  "workspace",   "keep_out",     "penetration",
-      "orientation",        "joints_age",    "joint_lost",  "ft_age",       "mesh_age",
-      "command_age",        "overrun",       "non_finite",  "ft_saturated", "operator_stop",
+      "contact_force_warn", "contact_force",  "total_force", "probe_speed",  "joint_position",
+      "joint_velocity",     "joint_torque",   "workspace",   "keep_out",     "penetration",
+      "orientation",        "joints_age",     "joint_lost",  "ft_age",       "mesh_age",
+      "command_age",        "overrun",        "non_finite",  "ft_saturated", "operator_stop",
       "drive_disabled",     "joint_feedback", "reset"};
   static_assert(sizeof(kNames) / sizeof(kNames[0]) == kWatchCount + 1);
   return kNames[static_cast<std::size_t>(watch)];
@@ -306,7 +306,8 @@ SafetyState safetyStep(const SafetyModel& model, SafetyData& data, const SafetyI
       for (int i = 0; i < model::kDof; ++i) {
         const double moved = input.q(i) - data.feedback_q_start(i);
         const double expected = data.feedback_integral(i);
-        const double tolerance = kFeedbackToleranceRad + kFeedbackToleranceShare * std::abs(expected);
+        const double tolerance =
+            kFeedbackToleranceRad + kFeedbackToleranceShare * std::abs(expected);
         const double mismatch = std::abs(moved - expected);
         eval.check(Watch::kJointFeedback, mismatch > tolerance, mismatch, tolerance, i);
       }
