@@ -66,7 +66,7 @@ TEST_CASE("robot state: a concurrent reader never sees a torn sample", "[ipc][ro
   ius::ipc::RobotStateReader reader(name);
   constexpr std::uint64_t kWrites = 300'000;
   std::atomic<bool> done{false};
-  std::uint64_t reads = 0;
+  std::atomic<std::uint64_t> reads{0};
   std::uint64_t torn = 0;
   std::uint64_t went_backwards = 0;
   std::thread reading([&] {
@@ -80,7 +80,12 @@ TEST_CASE("robot state: a concurrent reader never sees a torn sample", "[ipc][ro
       }
     }
   });
-  for (std::uint64_t n = 1; n <= kWrites; ++n) writer.publish(sampleFor(n));
+  // At least kWrites, and on until the reader has overlapped the writer a while: on a loaded
+  // machine the reader thread may not be scheduled before kWrites are done.
+  std::uint64_t n = 1;
+  for (; n <= kWrites || (reads.load() < 1000 && n <= 100 * kWrites); ++n) {
+    writer.publish(sampleFor(n));
+  }
   done.store(true, std::memory_order_release);
   reading.join();
   CHECK(reads > 0);
@@ -88,7 +93,7 @@ TEST_CASE("robot state: a concurrent reader never sees a torn sample", "[ipc][ro
   CHECK(went_backwards == 0);
   const auto last = reader.latest();
   REQUIRE(last.has_value());
-  CHECK(last->cycle == kWrites);
+  CHECK(last->cycle == n - 1);  // the newest published
 }
 
 TEST_CASE("robot state: a region with another layout is refused, naming the field",
