@@ -134,9 +134,7 @@ void HarnessRig::controlSide() {
   if (client_alive_) command_stamp_s_ = in.time_s;
   in.command_stamp_s = command_stamp_s_;
   core_->step(in, output_);
-  if (output_.request_tare) io_->tareFt();
-  if (output_.request_enable) io_->enableTorque();
-  if (!output_.torque_enabled) io_->disableTorque();
+  core::applyRequestsToIo(output_, *io_);
   if (core_->takeDeferredResult(deferred_)) deferred_ready_ = true;
   io_->sendTorque(output_.tau);
 }

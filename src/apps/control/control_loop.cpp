@@ -88,12 +88,8 @@ void ControlLoop::run() noexcept {
       CoreOutput out;
       core_->step(in, out);
       tau_ = out.tau;
-      if (out.request_tare) {
-        io_->tareFt();
-        status_.tares.fetch_add(1, std::memory_order_release);
-      }
-      if (out.request_enable) io_->enableTorque();
-      if (!out.torque_enabled) io_->disableTorque();
+      core::applyRequestsToIo(out, *io_);
+      if (out.request_tare) status_.tares.fetch_add(1, std::memory_order_release);
       runtime::CommandResult deferred;
       if (core_->takeDeferredResult(deferred)) sendResult(deferred);
       state_.flags =

@@ -29,6 +29,12 @@ CoreInput coreInputFromIo(const RobotIo& io, const ipc::RobotStateSample& state,
   return in;
 }
 
+void applyRequestsToIo(const CoreOutput& output, RobotIo& io) noexcept {
+  if (output.request_tare) io.tareFt();
+  if (output.request_enable) io.enableTorque();
+  if (!output.torque_enabled) io.disableTorque();
+}
+
 const char* toString(TareState state) noexcept {
   switch (state) {
     case TareState::kNone:

@@ -68,6 +68,10 @@ struct CoreOutput {
   bool in_contact = false;
 };
 
+// RT. Hands the step's requests to the I/O, in the order they must take effect: the tare (on this
+// reading), the drives' enable (a reset), then torque off. Every loop over a RobotIo calls it.
+void applyRequestsToIo(const CoreOutput& output, RobotIo& io) noexcept;
+
 // What apply() did: applied or refused now (result), or the result comes later (pending).
 struct ApplyOutcome {
   bool pending = false;

@@ -198,9 +198,7 @@ void ClosedLoopRig::controlCycle(const sim::LoopSample& sample, sim::LoopCommand
   core::CoreInput input = core::coreInputFromIo(io_, state_, joints_ok, sample.cycle);
   input.command_stamp_s = input.time_s;  // the supervising client (the rig) is always alive
   core_->step(input, output_);
-  if (output_.request_tare) io_.tareFt();
-  if (output_.request_enable) io_.enableTorque();
-  if (!output_.torque_enabled) io_.disableTorque();
+  core::applyRequestsToIo(output_, io_);
   if (core_->takeDeferredResult(deferred_)) deferred_ready_ = true;
   io_.sendTorque(output_.tau);
 
