@@ -78,12 +78,15 @@ class HarnessRig {
 
   // One control period.
   void cycle();
+  // One cycle's control side alone (read, step, send), without the simulator.
+  void controlSide();
 
   const board::Board& board() const { return board_; }
   sim::BusSimulator& sim() { return *sim_; }
   apps::CanRobotIo& io() { return *io_; }
   core::ControlCore& core() { return *core_; }
   const core::CoreOutput& output() const { return output_; }
+  const ipc::RobotStateSample& state() const { return state_; }
   std::int64_t cycles() const { return cycle_; }
   double timeS() const { return static_cast<double>(clock_.nowNs()) * 1e-9; }
   double ioCreatedAtS() const { return io_created_s_; }
@@ -99,8 +102,6 @@ class HarnessRig {
   void restartMeshWriter();
 
  private:
-  void controlSide();
-
   board::Board board_;
   std::string prefix_;
   can::ManualClock clock_{can::kNsPerS};

@@ -5,7 +5,7 @@ ius_add_test(test_closed_loop
 
 ius_add_test(test_bus_lockstep
   SOURCES bus_rig.cpp test_bus_lockstep.cpp
-  LIBS ius_bus_sim ius_control_app ius_plant ius_board
+  LIBS ius_harness
   LABELS integration)
 
 # Its own executable: the seccomp-guarded RT thread is parked until the process exits.
@@ -16,7 +16,7 @@ ius_add_test(test_rt_cycle_proof
 
 ius_add_test(test_operator_safety_rig
   SOURCES bus_rig.cpp test_operator_safety_rig.cpp
-  LIBS ius_bus_sim ius_control_app ius_plant ius_board
+  LIBS ius_harness
   LABELS integration)
 
 if(TARGET ius-sim AND TARGET ius-control)
