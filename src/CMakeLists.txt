@@ -18,6 +18,7 @@ set(IUS_MODULES
     ipc
     sim
     perception
+    ultrasound
     apps
     orchestrator
     harness)
