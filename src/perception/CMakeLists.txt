@@ -5,11 +5,11 @@ find_package(Threads REQUIRED)
 ius_add_library(ius_perception
   SOURCES core/camera_intrinsics.cpp core/aruco_dictionary.cpp
           scene/triangle_bvh.cpp scene/sim_scene.cpp scene/rgbd_renderer.cpp
-          localise/plane_fit.cpp localise/marker_plane.cpp
+          localise/plane_fit.cpp localise/marker_detector.cpp localise/marker_plane.cpp
           fusion/tsdf_volume.cpp fusion/marching_cubes.cpp fusion/mesh_cleaning.cpp
-          fusion/mesh_error.cpp fusion/fusion_roi.cpp scene/sim_work_cell.cpp
+          fusion/mesh_error.cpp fusion/fusion_roi.cpp fusion/coloured_mesh.cpp scene/sim_work_cell.cpp
           calib/aruco_grid_board.cpp calib/hand_eye.cpp
-  PUBLIC_LIBS ius_geometry Eigen3::Eigen ${OpenCV_LIBS} Threads::Threads)
+  PUBLIC_LIBS ius_geometry ius_camera_frame Eigen3::Eigen ${OpenCV_LIBS} Threads::Threads)
 target_include_directories(ius_perception SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 # View planning needs the robot model.

@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
+#include <fstream>
 #include <random>
 
 #include <opencv2/imgcodecs.hpp>
@@ -46,16 +47,18 @@ TEST_CASE("Z16 is little-endian depth, MJPG decodes a JPEG") {
   REQUIRE_THROWS(camera::mjpegToBgr(z16, 4));
 }
 
-TEST_CASE("Recorded sequence round trip: images, timestamps and poses") {
+TEST_CASE("Recorded sequence round trip: BGR grey and BGRA images with timestamps and poses") {
   const auto root = std::filesystem::temp_directory_path() / "ius_camera_sequence_test";
   std::filesystem::remove_all(root);
-  std::vector<perception::RgbdFrame> frames;
+  std::vector<camera::RgbdFrame> frames;
   {
     camera::SequenceWriter writer(root);
     std::mt19937 rng(9);
+    // BGR, grey (an IR stream) and BGRA: each reads back as the type it was written.
+    const int types[3] = {CV_8UC3, CV_8UC1, CV_8UC4};
     for (int i = 0; i < 3; ++i) {
-      perception::RgbdFrame f;
-      f.color = cv::Mat(12, 16, CV_8UC3);
+      camera::RgbdFrame f;
+      f.color = cv::Mat(12, 16, types[i]);
       cv::randu(f.color, 0, 255);
       f.depth = cv::Mat(12, 16, CV_16U);
       cv::randu(f.depth, 0, 3000);
@@ -69,7 +72,8 @@ TEST_CASE("Recorded sequence round trip: images, timestamps and poses") {
   const camera::SequenceReader reader(root);
   REQUIRE(reader.size() == 3);
   for (size_t i = 0; i < 3; ++i) {
-    const perception::RgbdFrame f = reader.frame(i);
+    const camera::RgbdFrame f = reader.frame(i);
+    REQUIRE(f.color.type() == frames[i].color.type());
     REQUIRE(cv::norm(f.color, frames[i].color, cv::NORM_INF) == 0);
     REQUIRE(cv::norm(f.depth, frames[i].depth, cv::NORM_INF) == 0);
     REQUIRE(f.timestamp_s == Approx(frames[i].timestamp_s).margin(1e-6));
@@ -78,4 +82,17 @@ TEST_CASE("Recorded sequence round trip: images, timestamps and poses") {
   REQUIRE_THROWS(reader.frame(3));
   std::filesystem::remove_all(root);
   REQUIRE_THROWS_WITH(camera::SequenceReader(root), Catch::Contains("cannot open"));
+}
+
+TEST_CASE("The camera drivers include nothing from perception") {
+  // The sensors' frame type lives in drivers/camera; the drivers sit below perception.
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::string(IUS_SOURCE_DIR) + "/src/drivers/camera")) {
+    std::ifstream in(entry.path());
+    std::string line;
+    while (std::getline(in, line)) {
+      INFO(entry.path().string() << ": " << line);
+      REQUIRE(line.find("perception/") == std::string::npos);
+    }
+  }
 }

@@ -143,7 +143,12 @@ TEST_CASE("The camera line pastes into board.yaml and loads back as the calibrat
   const fs::path dir =
       fs::temp_directory_path() / ("ius_handeye_board_" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  fs::copy_file(source / "panda.urdf", dir / "panda.urdf", fs::copy_options::overwrite_existing);
+  // Everything the board refers to (URDF, phantom, ...) beside the edited board.yaml.
+  for (const auto& entry : fs::directory_iterator(source)) {
+    if (entry.is_regular_file() && entry.path().filename() != "board.yaml")
+      fs::copy_file(entry.path(), dir / entry.path().filename(),
+                    fs::copy_options::overwrite_existing);
+  }
   const Eigen::Isometry3d mount =
       perturbation(Eigen::Vector3d(0.01, -0.02, 0.03), Eigen::Vector3d(0.0761, -0.0012, 0.0468));
   const std::string line = toolFrameYaml("camera", mount, "calibrated\nover 12 poses");

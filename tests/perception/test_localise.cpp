@@ -83,16 +83,27 @@ TEST_CASE("Marker plane: a hand-eye error moves the estimate by that error") {
   REQUIRE((shifted.centre - good.centre - expected_shift).norm() < 1e-6);
 }
 
-TEST_CASE("Marker plane: a missing marker is a clear error") {
+TEST_CASE(
+    "Marker plane: one missing marker localises from three and two missing is a clear error") {
   SceneConfig config = testSceneConfig();
   config.markers.erase(config.markers.begin() + 2);  // id 2 is gone
-  const SimScene scene(config);
-  const RgbdRenderer renderer(scene, CameraIntrinsics{}, DepthNoiseModel{});
   const MarkerPlaneLocaliser localiser(CameraIntrinsics{}, markerOptionsFromBoard(testMarkers()));
   const Eigen::Isometry3d pose =
       lookAt(kPhantomCentre + Eigen::Vector3d(-0.05, 0, 0.42), kPhantomCentre);
+  {
+    const SimScene scene(config);
+    const RgbdRenderer renderer(scene, CameraIntrinsics{}, DepthNoiseModel{});
+    const PlaneEstimate est = localiser.localise(frameFrom(renderer.render(pose, 1), pose));
+    REQUIRE(est.markers.size() == 3);
+    REQUIRE(est.missing_ids == std::vector<int>{2});
+    REQUIRE_THAT(est.report(), Catch::Contains("not detected: 2"));
+    REQUIRE((est.centre - scene.markerCentre()).norm() < 0.001);
+  }
+  config.markers.erase(config.markers.begin());  // and id 0
+  const SimScene scene(config);
+  const RgbdRenderer renderer(scene, CameraIntrinsics{}, DepthNoiseModel{});
   REQUIRE_THROWS_WITH(localiser.localise(frameFrom(renderer.render(pose, 1), pose)),
-                      Catch::Contains("not detected") && Catch::Contains(" 2 "));
+                      Catch::Contains("not detected: 0 2 "));
 }
 
 TEST_CASE("Marker plane: a residual above the bound is a clear error") {

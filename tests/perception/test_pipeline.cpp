@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include "board/board.hpp"
+#include "geometry/mesh_plausibility.hpp"
 #include "ipc/mesh_channel.hpp"
 #include "perception/pipeline/sim_scan.hpp"
 
@@ -60,6 +61,27 @@ TEST_CASE("Sim scan: localise, plan, capture, fuse and clean, against ground tru
   INFO(poll.error);
   REQUIRE(poll.status == ipc::MeshPollStatus::kAccepted);
   REQUIRE(reader.lastGood()->triangles.size() == r.mesh.triangles.size());
+
+  // ... and the plausibility check ius-control runs before the swap-in, also after decimation.
+  geometry::PlausibilityLimits limits;
+  limits.up = r.plane.normal;
+  limits.expected_centre = r.plane.centre;
+  geometry::MeshPlausibilityFigures figures;
+  const auto implausible = geometry::checkPlausibility(r.mesh, limits, &figures);
+  INFO((implausible ? *implausible : std::string("plausible")));
+  REQUIRE_FALSE(implausible);
+  CleaningOptions decimate;
+  decimate.drop_table = false;
+  decimate.triangle_budget = 2000;
+  const Mesh small = cleanPhantomMesh(r.mesh, decimate);
+  REQUIRE(small.triangles.size() <= 2000);
+  REQUIRE_FALSE(geometry::validateMesh(small));
+  const auto small_implausible = geometry::checkPlausibility(small, limits, &figures);
+  INFO((small_implausible ? *small_implausible : std::string("plausible")));
+  REQUIRE(figures.non_manifold_edges == 0);
+  REQUIRE_FALSE(small_implausible);
+  // Colour was fused (the sim camera gives it) and sampled onto the published mesh.
+  REQUIRE(r.mesh_rgb.size() == r.mesh.vertices.size());
 }
 
 TEST_CASE("Sim scan: a hand-eye error on the camera mount shows in the plane and the mesh") {

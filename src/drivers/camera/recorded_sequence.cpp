@@ -54,7 +54,7 @@ SequenceWriter::~SequenceWriter() {
   }
 }
 
-void SequenceWriter::write(const perception::RgbdFrame& frame) {
+void SequenceWriter::write(const RgbdFrame& frame) {
   const std::string t = stamp(frame.timestamp_s);
   cv::Mat depth;
   frame.depth.convertTo(depth, CV_16U, frame.depth_unit_m * depth_scale_);
@@ -101,7 +101,7 @@ SequenceReader::SequenceReader(std::filesystem::path root, double depth_scale)
   }
 }
 
-perception::RgbdFrame SequenceReader::frame(std::size_t i) const {
+RgbdFrame SequenceReader::frame(std::size_t i) const {
   if (i >= rgb_.size())
     throw std::out_of_range("sequence: frame " + std::to_string(i) + " of " +
                             std::to_string(rgb_.size()));
@@ -116,12 +116,17 @@ perception::RgbdFrame SequenceReader::frame(std::size_t i) const {
     throw std::runtime_error("sequence: no depth or poses in " + root_.string());
   const auto& d = depth_[nearest(depth_, [](const Entry& e) { return e.t; })];
   const auto& p = poses_[nearest(poses_, [](const auto& e) { return e.first; })];
-  perception::RgbdFrame f;
-  f.color = cv::imread((root_ / rgb_[i].file).string(), cv::IMREAD_COLOR);
+  RgbdFrame f;
+  // Colour as recorded: BGR, BGRA or grey (an IR stream) stay what they were.
+  f.color = cv::imread((root_ / rgb_[i].file).string(), cv::IMREAD_UNCHANGED);
   f.depth = cv::imread((root_ / d.file).string(), cv::IMREAD_ANYDEPTH);
   if (f.color.empty() || f.depth.empty() || f.depth.type() != CV_16U) {
     throw std::runtime_error("sequence: cannot read frame at " + stamp(t) + " in " +
                              root_.string());
+  }
+  if (f.color.type() != CV_8UC1 && f.color.type() != CV_8UC3 && f.color.type() != CV_8UC4) {
+    throw std::runtime_error("sequence: " + (root_ / rgb_[i].file).string() + " has type " +
+                             std::to_string(f.color.type()) + ", not 8-bit grey, BGR or BGRA");
   }
   f.depth_unit_m = 1.0 / depth_scale_;
   f.timestamp_s = t;

@@ -1,5 +1,6 @@
 #pragma once
-// RGB-D sequences in the TUM RGB-D layout: rgb/<t>.png (8-bit colour), depth/<t>.png (16-bit depth,
+// RGB-D sequences in the TUM RGB-D layout: rgb/<t>.png (8-bit colour: BGR, BGRA or grey, read
+// back as written), depth/<t>.png (16-bit depth,
 // scaled by depth_scale per metre, TUM uses 5000, we write 1000 = mm), rgb.txt and depth.txt
 // ("timestamp filename" lines, '#' comments) and groundtruth.txt ("timestamp tx ty tz qx qy qz qw",
 // the camera pose in the base frame). Replay pairs each colour frame with the depth and pose of
@@ -7,7 +8,7 @@
 #include <filesystem>
 #include <vector>
 
-#include "perception/core/rgbd_frame.hpp"
+#include "drivers/camera/rgbd_frame.hpp"
 
 namespace ius::camera {
 
@@ -16,7 +17,7 @@ class SequenceWriter {
   // Creates the folder layout; throws std::runtime_error naming the path on failure.
   explicit SequenceWriter(std::filesystem::path root, double depth_scale = 1000.0);
   ~SequenceWriter();
-  void write(const perception::RgbdFrame& frame);
+  void write(const RgbdFrame& frame);
 
  private:
   std::filesystem::path root_;
@@ -31,7 +32,7 @@ class SequenceReader {
   explicit SequenceReader(std::filesystem::path root, double depth_scale = 1000.0);
   std::size_t size() const { return rgb_.size(); }
   // Loads frame i (colour, depth, timestamp and pose).
-  perception::RgbdFrame frame(std::size_t i) const;
+  RgbdFrame frame(std::size_t i) const;
 
  private:
   struct Entry {

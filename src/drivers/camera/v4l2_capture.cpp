@@ -196,12 +196,12 @@ V4l2RgbdSource::V4l2RgbdSource(V4l2Options color, V4l2Options depth, double dept
       depth_(withFormats(std::move(depth), {PixelFormat::kZ16})),
       depth_unit_m_(depth_unit_m) {}
 
-std::optional<perception::RgbdFrame> V4l2RgbdSource::read(int timeout_ms) {
+std::optional<RgbdFrame> V4l2RgbdSource::read(int timeout_ms) {
   const std::optional<CapturedFrame> depth = depth_.read(timeout_ms);
   if (!depth) return std::nullopt;
   const std::optional<CapturedFrame> color = color_.read(timeout_ms);
   if (!color) return std::nullopt;
-  perception::RgbdFrame frame;
+  RgbdFrame frame;
   frame.color = color->image;
   frame.depth = depth->image;
   frame.depth_unit_m = depth_unit_m_;

@@ -12,8 +12,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "drivers/camera/rgbd_frame.hpp"
 #include "drivers/camera/v4l2_format.hpp"
-#include "perception/core/rgbd_frame.hpp"
 
 namespace ius::camera {
 
@@ -81,7 +81,7 @@ class V4l2RgbdSource {
  public:
   V4l2RgbdSource(V4l2Options color, V4l2Options depth, double depth_unit_m);
   // Empty if either stream times out.
-  std::optional<perception::RgbdFrame> read(int timeout_ms);
+  std::optional<RgbdFrame> read(int timeout_ms);
 
  private:
   V4l2Capture color_, depth_;

@@ -112,7 +112,7 @@ int main(int argc, char** argv) {
       const CameraIntrinsics k = intrinsicsFromBoard(*board.camera);
       const camera::SequenceReader reader(recording);
       for (std::size_t f = 0; f < reader.size(); ++f) {
-        const RgbdFrame frame = reader.frame(f);
+        const camera::RgbdFrame frame = reader.frame(f);
         const BoardPose seen = estimateBoardPose(frame.color, k, sim.board);
         if (!seen.ok()) {
           std::cerr << "frame " << f << " skipped: " << seen.error << "\n";

@@ -4,6 +4,8 @@
 //
 //   ius-perception [--board DIR] [--out mesh.ply] [--views 12] [--voxel-mm 1]
 //                  [--budget 100000] [--seed 1] [--mesh-shm /ius-sim-mesh] [--no-publish] [--once]
+//                  [--no-carve] [--max-depth-m 0.8]
+// --out writes a coloured PLY (x y z, red green blue) when the camera gave colour.
 //
 // --board defaults to $IUS_BOARD, else the build tree's boards/sim or, installed,
 // /etc/ius/boards/sim. --help exits 0, a bad argument (`--views abc`) 2.
@@ -22,6 +24,7 @@
 #include "common/command_line.hpp"
 #include "geometry/ply_io.hpp"
 #include "ipc/mesh_channel.hpp"
+#include "perception/fusion/coloured_mesh.hpp"
 #include "perception/pipeline/sim_scan.hpp"
 
 namespace {
@@ -57,6 +60,13 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--seed", options.seed, "sensor noise seed")->capture_default_str();
   app.add_option("--mesh-shm", mesh_shm, "mesh channel (default /ius-<board>-mesh)");
+  bool no_carve = false;
+  app.add_flag("--no-carve", no_carve,
+               "do not carve free space in front of the surface (band-only TSDF update)");
+  app.add_option("--max-depth-m", options.tsdf.max_depth_m,
+                 "depth cut-off: farther depth is not fused (0 = none)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app.add_flag("--no-publish", no_publish, "do not publish the mesh");
   app.add_flag("--once", once, "exit after publishing instead of keeping the channel up");
   bool check = false;
@@ -71,6 +81,7 @@ int main(int argc, char** argv) {
   }
   const bool publish = !no_publish;
   options.tsdf.voxel_m = voxel_mm * 1e-3;
+  options.tsdf.carve_free_space = !no_carve;
   // Truncation follows the voxel (4 voxels), as in the default 1 mm / 4 mm.
   options.tsdf.truncation_m = 4.0 * options.tsdf.voxel_m;
   try {
@@ -85,7 +96,12 @@ int main(int argc, char** argv) {
     const perception::SimScanResult scan = perception::runSimScan(board, options);
     std::cout << scan.report();
     if (!out.empty()) {
-      if (const auto error = geometry::writePly(scan.mesh, out)) {
+      // Coloured when the camera gave colour (perception's own writer; geometry's PLY reader
+      // reads it back as a plain mesh).
+      const auto error = scan.mesh_rgb.empty()
+                             ? geometry::writePly(scan.mesh, out)
+                             : perception::writeColouredPly(scan.mesh, scan.mesh_rgb, out);
+      if (error) {
         std::cerr << "ius-perception: " << *error << "\n";
         return 1;
       }

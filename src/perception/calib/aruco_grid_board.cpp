@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "perception/core/aruco_dictionary.hpp"
+#include "perception/localise/marker_detector.hpp"
 
 namespace ius::perception {
 
@@ -65,8 +66,8 @@ BoardPose estimateBoardPose(const cv::Mat& bgr, const CameraIntrinsics& k,
                             const ArucoGridBoard& board, int min_markers) {
   validateBoard(board);
   BoardPose pose;
-  if (bgr.empty() || bgr.type() != CV_8UC3) {
-    pose.error = "image: expected a CV_8UC3 colour image";
+  if (bgr.empty() || (bgr.type() != CV_8UC3 && bgr.type() != CV_8UC4 && bgr.type() != CV_8UC1)) {
+    pose.error = "image: expected a CV_8UC1 (grey), CV_8UC3 (BGR) or CV_8UC4 (BGRA) image";
     return pose;
   }
   cv::Ptr<cv::aruco::DetectorParameters> params = cv::aruco::DetectorParameters::create();
@@ -74,8 +75,7 @@ BoardPose estimateBoardPose(const cv::Mat& bgr, const CameraIntrinsics& k,
   params->cornerRefinementWinSize = 4;
   params->cornerRefinementMinAccuracy = 0.01;
   params->cornerRefinementMaxIterations = 50;
-  cv::Mat gray;
-  cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
+  const cv::Mat gray = toGrey(bgr);
   std::vector<int> ids;
   std::vector<std::vector<cv::Point2f>> corners;
   cv::aruco::detectMarkers(gray, arucoDictionary(board.dictionary), corners, ids, params);

@@ -1,5 +1,7 @@
 #include "perception/fusion/marching_cubes.hpp"
 
+#include <algorithm>
+#include <tuple>
 #include <unordered_map>
 
 namespace ius::perception {
@@ -102,63 +104,103 @@ const std::vector<std::array<std::int8_t, 3>>& marchingCubesCase(int mask) {
   return table[static_cast<size_t>(mask & 255)];
 }
 
+double minTriangleArea(double voxel_m) {
+  // Well above validateMesh's 1e-14 m^2 floor (round-off on a vertex must not bring a kept
+  // triangle under it), and far below a real facet (about voxel^2 / 4).
+  return std::max(1e-13, 1e-7 * voxel_m * voxel_m);
+}
+
 Mesh extractSurface(const TsdfVolume& volume, float min_weight) {
   Mesh mesh;
+  constexpr int B = TsdfVolume::kBrick;
   const int nx = volume.nx(), ny = volume.ny(), nz = volume.nz();
-  // A grid edge is (index of its lower corner, axis): one vertex per crossed edge, shared by the
-  // four cubes around it.
+  const double min_double_area = 2.0 * minTriangleArea(volume.voxel());
+  // Bricks in (k, j, i) order, so that the mesh does not depend on the allocation order.
+  std::vector<int> order(volume.brickCount());
+  for (size_t b = 0; b < order.size(); ++b) order[b] = static_cast<int>(b);
+  auto coordKey = [&](int b) {
+    const Eigen::Vector3i& c = volume.brickCoord(static_cast<size_t>(b));
+    return std::make_tuple(c.z(), c.y(), c.x());
+  };
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return coordKey(a) < coordKey(b); });
+  // A grid edge is (its lower corner, axis): one vertex per crossed edge, shared by the four
+  // cubes around it.
   std::unordered_map<std::uint64_t, int> edge_vertex;
   edge_vertex.reserve(1 << 16);
   float f[8];
   int corner_index[8][3];
-  for (int k = 0; k + 1 < nz; ++k) {
-    for (int j = 0; j + 1 < ny; ++j) {
-      for (int i = 0; i + 1 < nx; ++i) {
-        int mask = 0;
-        bool observed = true;
-        for (int c = 0; c < 8 && observed; ++c) {
-          corner_index[c][0] = i + (c & 1);
-          corner_index[c][1] = j + ((c >> 1) & 1);
-          corner_index[c][2] = k + ((c >> 2) & 1);
-          const int* p = corner_index[c];
-          observed = volume.weight(p[0], p[1], p[2]) >= min_weight;
-          f[c] = volume.tsdf(p[0], p[1], p[2]);
-          if (f[c] >= 0) mask |= 1 << c;
-        }
-        if (!observed || mask == 0 || mask == 255) continue;
-        int edge_vertex_id[12];
-        auto vertexOn = [&](int e) {
-          const int a = kCubeEdges[e][0], b = kCubeEdges[e][1];  // b = a + one axis bit
-          const int axis = (b - a) == 1 ? 0 : (b - a) == 2 ? 1 : 2;
-          const int* pa = corner_index[a];
-          const std::uint64_t key =
-              (static_cast<std::uint64_t>(volume.index(pa[0], pa[1], pa[2])) << 2) |
-              static_cast<std::uint64_t>(axis);
-          auto [it, inserted] =
-              edge_vertex.try_emplace(key, static_cast<int>(mesh.vertices.size()));
-          if (inserted) {
-            const double s = f[a] / (f[a] - f[b]);  // zero crossing from a toward b
-            Eigen::Vector3d p(pa[0], pa[1], pa[2]);
-            p[axis] += s;
-            mesh.vertices.push_back(volume.voxelCentre(p.x(), p.y(), p.z()));
+  for (int b : order) {
+    const Eigen::Vector3i bc = volume.brickCoord(static_cast<size_t>(b));
+    // This brick and its +x/+y/+z neighbours (cubes on the brick's upper faces reach into them).
+    const float* tsdf_of[8];
+    const float* weight_of[8];
+    for (int nb = 0; nb < 8; ++nb) {
+      const int id = nb == 0 ? b
+                             : volume.findBrick(bc.x() + (nb & 1), bc.y() + ((nb >> 1) & 1),
+                                                bc.z() + ((nb >> 2) & 1));
+      tsdf_of[nb] = id < 0 ? nullptr : volume.brickTsdf(static_cast<size_t>(id));
+      weight_of[nb] = id < 0 ? nullptr : volume.brickWeight(static_cast<size_t>(id));
+    }
+    const int ib = bc.x() * B, jb = bc.y() * B, kb = bc.z() * B;
+    for (int k = kb; k < std::min(kb + B, nz - 1); ++k) {
+      for (int j = jb; j < std::min(jb + B, ny - 1); ++j) {
+        for (int i = ib; i < std::min(ib + B, nx - 1); ++i) {
+          int mask = 0;
+          bool observed = true;
+          for (int c = 0; c < 8 && observed; ++c) {
+            corner_index[c][0] = i + (c & 1);
+            corner_index[c][1] = j + ((c >> 1) & 1);
+            corner_index[c][2] = k + ((c >> 2) & 1);
+            const int li = corner_index[c][0] - ib, lj = corner_index[c][1] - jb,
+                      lk = corner_index[c][2] - kb;
+            const int nb = (li >= B) | ((lj >= B) << 1) | ((lk >= B) << 2);
+            if (!weight_of[nb]) {
+              observed = false;
+              break;
+            }
+            const int offset = ((lk % B) * B + (lj % B)) * B + (li % B);
+            observed = weight_of[nb][offset] >= min_weight;
+            f[c] = tsdf_of[nb][offset];
+            if (f[c] >= 0) mask |= 1 << c;
           }
-          return it->second;
-        };
-        const auto& triangles = marchingCubesCase(mask);
-        for (int e = 0; e < 12; ++e) edge_vertex_id[e] = -1;
-        for (const auto& t : triangles) {
-          int v[3];
-          for (int a = 0; a < 3; ++a) {
-            int& id = edge_vertex_id[t[a]];
-            if (id < 0) id = vertexOn(t[a]);
-            v[a] = id;
+          if (!observed || mask == 0 || mask == 255) continue;
+          int edge_vertex_id[12];
+          auto vertexOn = [&](int e) {
+            const int a = kCubeEdges[e][0], bb = kCubeEdges[e][1];  // bb = a + one axis bit
+            const int axis = (bb - a) == 1 ? 0 : (bb - a) == 2 ? 1 : 2;
+            const int* pa = corner_index[a];
+            const std::uint64_t key =
+                ((static_cast<std::uint64_t>(pa[2]) << 40) |
+                 (static_cast<std::uint64_t>(pa[1]) << 20) | static_cast<std::uint64_t>(pa[0]))
+                    << 2 |
+                static_cast<std::uint64_t>(axis);
+            auto [it, inserted] =
+                edge_vertex.try_emplace(key, static_cast<int>(mesh.vertices.size()));
+            if (inserted) {
+              const double s = f[a] / (f[a] - f[bb]);  // zero crossing from a toward bb
+              Eigen::Vector3d p(pa[0], pa[1], pa[2]);
+              p[axis] += s;
+              mesh.vertices.push_back(volume.voxelCentre(p.x(), p.y(), p.z()));
+            }
+            return it->second;
+          };
+          const auto& triangles = marchingCubesCase(mask);
+          for (int e = 0; e < 12; ++e) edge_vertex_id[e] = -1;
+          for (const auto& t : triangles) {
+            int v[3];
+            for (int a = 0; a < 3; ++a) {
+              int& id = edge_vertex_id[t[a]];
+              if (id < 0) id = vertexOn(t[a]);
+              v[a] = id;
+            }
+            // Zero crossings on or near corners make coincident or collinear vertices: such a
+            // sliver has no usable normal and the control side's validation refuses it.
+            if (v[0] == v[1] || v[1] == v[2] || v[0] == v[2]) continue;
+            const Eigen::Vector3d& p0 = mesh.vertices[v[0]];
+            if ((mesh.vertices[v[1]] - p0).cross(mesh.vertices[v[2]] - p0).norm() < min_double_area)
+              continue;
+            mesh.triangles.emplace_back(v[0], v[1], v[2]);
           }
-          // Zero crossings on corners make coincident vertices: skip the degenerate triangle.
-          if (v[0] == v[1] || v[1] == v[2] || v[0] == v[2]) continue;
-          const Eigen::Vector3d& p0 = mesh.vertices[v[0]];
-          if ((mesh.vertices[v[1]] - p0).cross(mesh.vertices[v[2]] - p0).squaredNorm() == 0.0)
-            continue;
-          mesh.triangles.emplace_back(v[0], v[1], v[2]);
         }
       }
     }

@@ -7,7 +7,9 @@
 // triangles. The face rule depends only on the face's own corner signs, so neighbouring cubes
 // agree on every shared face and the surface is crack-free; vertices sit on the interpolated zero
 // crossings of the grid edges. Only cubes whose 8 corners were observed (weight >= min_weight)
-// produce triangles. Triangles face the positive (free-space) side.
+// produce triangles. Triangles face the positive (free-space) side. Only allocated bricks are
+// visited (the volume is sparse). Triangles with an area below minTriangleArea(voxel) are not
+// emitted: every emitted triangle passes the control side's validateMesh() area floor.
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -33,6 +35,9 @@ inline constexpr std::array<std::array<int, 2>, 12> kCubeEdges = {{{0, 1},
 
 // Triangles (as triples of cube edges) for a corner sign mask (bit c set = corner c positive).
 const std::vector<std::array<std::int8_t, 3>>& marchingCubesCase(int mask);
+
+// The smallest triangle area (m^2) extractSurface and the cleaning emit at this voxel size.
+double minTriangleArea(double voxel_m);
 
 Mesh extractSurface(const TsdfVolume& volume, float min_weight = 1.0f);
 

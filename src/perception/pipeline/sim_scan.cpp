@@ -110,7 +110,9 @@ SimScanResult runSimScan(const board::Board& board, const SimScanOptions& o) {
   cleaning.plane_normal = result.plane.normal;
   cleaning.table_band_m = o.table_band_m;
   cleaning.triangle_budget = o.triangle_budget;
+  cleaning.min_triangle_area_m2 = minTriangleArea(o.tsdf.voxel_m);
   result.mesh = cleanPhantomMesh(raw, cleaning, &result.cleaning);
+  result.mesh_rgb = sampleVertexColours(volume, result.mesh);
 
   const Eigen::Vector3d c = result.true_centre, n = result.true_normal;
   result.error = meshError(result.mesh, scene.config().phantom,

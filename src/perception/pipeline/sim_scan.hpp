@@ -3,7 +3,9 @@
 //   1. survey: the arm looks down at the work cell; the plane is localised from that frame;
 //   2. views: the orbit about the plane's normal is planned (IK, skipped views reported);
 //   3. capture: a frame is rendered at each reached joint pose;
-//   4. fusion: TSDF over the marker-quad ROI, iso-surface, cleaning to the triangle budget.
+//   4. fusion: TSDF over the marker-quad ROI (carving free space, with colour and a depth
+//      cut-off), iso-surface, cleaning to the triangle budget; the mesh passes the control side's
+//      validation and the topology part of its plausibility check.
 // The renderer uses the TRUE camera pose (FK of q, times the board's camera mount, times
 // mount_error: a hand-eye error); localisation and fusion use what the pipeline believes (FK
 // times the board's mount), as on the real system. The result carries the error against the
@@ -14,6 +16,7 @@
 
 #include "board/board.hpp"
 #include "perception/core/mesh.hpp"
+#include "perception/fusion/coloured_mesh.hpp"
 #include "perception/fusion/fusion_roi.hpp"
 #include "perception/fusion/mesh_cleaning.hpp"
 #include "perception/fusion/mesh_error.hpp"
@@ -31,8 +34,16 @@ struct SimScanOptions {
   double survey_height_m = 0.42;
   double survey_setback_m = 0.12;
   ViewPlanOptions views;  // tilt 45 deg, 0.30 m, 12 views by default
-  TsdfOptions tsdf;       // 1 mm voxels by default
-  RoiBounds roi;          // height bound above the plane
+  // 1 mm voxels; free-space carving on (grazing views), colour fused; depth beyond the cut-off
+  // (the room behind the work cell) is not fused.
+  TsdfOptions tsdf = [] {
+    TsdfOptions t;
+    t.carve_free_space = true;
+    t.integrate_color = true;
+    t.max_depth_m = 0.8;
+    return t;
+  }();
+  RoiBounds roi;  // height bound above the plane
   int triangle_budget = 100000;
   double table_band_m = 0.002;
   std::uint64_t seed = 1;
@@ -50,8 +61,9 @@ struct SimScanResult {
   TsdfRoi roi;
   int raw_triangles = 0;
   CleaningReport cleaning;
-  Mesh mesh;              // base frame
-  MeshErrorReport error;  // against the ground-truth phantom, above the table band
+  Mesh mesh;               // base frame
+  VertexColours mesh_rgb;  // per vertex of mesh, from the fused colour (empty without colour)
+  MeshErrorReport error;   // against the ground-truth phantom, above the table band
   std::string report() const;
 };
 

@@ -1,6 +1,7 @@
 // Perception figures on the sim work cell: plane localisation over 20 seeds, and TSDF fusion of
 // the same 60 rendered frames by our volume and by Open3D 0.16's UniformTSDFVolume (same ROI,
-// voxel, truncation and frames), each mesh cleaned the same way and compared to ground truth.
+// voxel, truncation and frames), each mesh cleaned the same way and compared to ground truth;
+// and the sparse volume on a room-scale scene (a 2.5 m room at 4 mm voxels).
 #include <chrono>
 #include <cmath>
 
@@ -53,7 +54,94 @@ std::shared_ptr<open3d::geometry::RGBDImage> toOpen3d(const RgbdFrame& frame) {
                                                               1.0 / frame.depth_unit_m, 3.0, false);
 }
 
+void addQuad(Mesh& mesh, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+             const Eigen::Vector3d& c, const Eigen::Vector3d& d) {
+  const int base = static_cast<int>(mesh.vertices.size());
+  mesh.vertices.insert(mesh.vertices.end(), {a, b, c, d});
+  mesh.triangles.emplace_back(base, base + 1, base + 2);
+  mesh.triangles.emplace_back(base, base + 2, base + 3);
+}
+
+void addBox(Mesh& mesh, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  auto p = [&](int x, int y, int z) {
+    return Eigen::Vector3d(x ? hi.x() : lo.x(), y ? hi.y() : lo.y(), z ? hi.z() : lo.z());
+  };
+  addQuad(mesh, p(0, 0, 1), p(1, 0, 1), p(1, 1, 1), p(0, 1, 1));
+  addQuad(mesh, p(0, 0, 0), p(0, 1, 0), p(1, 1, 0), p(1, 0, 0));
+  addQuad(mesh, p(0, 0, 0), p(1, 0, 0), p(1, 0, 1), p(0, 0, 1));
+  addQuad(mesh, p(0, 1, 0), p(0, 1, 1), p(1, 1, 1), p(1, 1, 0));
+  addQuad(mesh, p(0, 0, 0), p(0, 0, 1), p(0, 1, 1), p(0, 1, 0));
+  addQuad(mesh, p(1, 0, 0), p(1, 1, 0), p(1, 1, 1), p(1, 0, 1));
+}
+
 }  // namespace
+
+// A 2.4 m room (floor, four walls, ceiling) with a table, two cabinets and a dome phantom, seen
+// by a camera turning on the spot at 1.3 m; fused into a 2.5 m cube at 4 mm voxels (16 mm
+// truncation, 2 threads, no carving). Memory is the volume's (voxel data and brick index).
+IUS_BENCH(tsdf_room) {
+  SceneConfig config;
+  config.table_point = Eigen::Vector3d(0, 0, 0.05);  // the floor
+  Mesh& room = config.phantom;
+  const double lo = 0.05, hi = 2.45;
+  addBox(room, Eigen::Vector3d(lo, lo, lo), Eigen::Vector3d(hi, hi, hi));       // walls and ceiling
+  addBox(room, Eigen::Vector3d(0.3, 0.3, lo), Eigen::Vector3d(1.1, 0.9, 0.8));  // table
+  addBox(room, Eigen::Vector3d(1.9, 0.2, lo), Eigen::Vector3d(2.35, 0.7, 1.9));  // cabinet
+  addBox(room, Eigen::Vector3d(0.2, 1.8, lo), Eigen::Vector3d(0.6, 2.35, 1.2));  // cabinet
+  const int rings = 20, segments = 40;
+  const Eigen::Vector3d dome(0.7, 0.6, 0.8);
+  const int top = static_cast<int>(room.vertices.size());
+  room.vertices.push_back(dome + Eigen::Vector3d(0, 0, 0.08));
+  for (int r = 1; r <= rings; ++r) {
+    const double theta = M_PI / 2 * r / rings;
+    for (int sgm = 0; sgm < segments; ++sgm) {
+      const double phi = 2 * M_PI * sgm / segments;
+      room.vertices.push_back(dome + 0.08 * Eigen::Vector3d(std::sin(theta) * std::cos(phi),
+                                                            std::sin(theta) * std::sin(phi),
+                                                            std::cos(theta)));
+    }
+  }
+  auto at = [&](int r, int sgm) { return top + 1 + (r - 1) * segments + (sgm % segments); };
+  for (int sgm = 0; sgm < segments; ++sgm)
+    room.triangles.emplace_back(top, at(1, sgm), at(1, sgm + 1));
+  for (int r = 1; r < rings; ++r) {
+    for (int sgm = 0; sgm < segments; ++sgm) {
+      room.triangles.emplace_back(at(r, sgm), at(r + 1, sgm), at(r + 1, sgm + 1));
+      room.triangles.emplace_back(at(r, sgm), at(r + 1, sgm + 1), at(r, sgm + 1));
+    }
+  }
+  const SimScene scene(config);
+  const CameraIntrinsics k = intrinsicsFromBoard(*context.board.camera);
+  DepthNoiseModel noise = noiseFromBoard(*context.board.camera);
+  noise.max_range_m = 4.0;
+  const RgbdRenderer renderer(scene, k, noise);
+  const int kFrames = 24;
+  std::vector<RgbdFrame> frames;
+  const Eigen::Vector3d eye(1.25, 1.25, 1.3);
+  for (int i = 0; i < kFrames; ++i) {
+    const double yaw = 2.0 * M_PI * i / kFrames;
+    const Eigen::Vector3d target = eye + Eigen::Vector3d(std::cos(yaw), std::sin(yaw), -0.45);
+    const Eigen::Isometry3d pose = lookAt(eye, target, Eigen::Vector3d::UnitZ());
+    const RenderedFrame r = renderer.render(pose, 9000 + i);
+    frames.push_back({r.color, r.depth, context.board.camera->depth_unit_m, i / 30.0, pose});
+  }
+  TsdfRoi roi;
+  roi.size_m = Eigen::Vector3d::Constant(2.5);
+  TsdfOptions options;
+  options.voxel_m = 0.004;
+  options.truncation_m = 0.016;
+  TsdfVolume volume(roi, options);
+  const auto start = Clock::now();
+  for (const auto& f : frames) volume.integrate(f, k);
+  const double ms = msSince(start) / kFrames;
+  const auto extract_start = Clock::now();
+  const Mesh mesh = extractSurface(volume);
+  ius::bench::report("tsdf_room_ms_per_frame", ms, "ms");
+  ius::bench::report("tsdf_room_mb", double(volume.memoryBytes()) / 1e6, "MB");
+  ius::bench::report("tsdf_room_bricks", double(volume.brickCount()), "count");
+  ius::bench::report("tsdf_room_extract_ms", msSince(extract_start), "ms");
+  ius::bench::report("tsdf_room_mesh_triangles", double(mesh.triangles.size()), "count");
+}
 
 IUS_BENCH(perception_localise_and_fuse) {
   const auto& board = context.board;
