@@ -1,10 +1,10 @@
-# A real RT box: the same Panda-like arm and flange payloads as boards/sim, driven over three
-# SocketCAN interfaces of a PREEMPT_RT PC (can0 and can1: CAN FD for the joints, can2: classical
-# CAN for the ATI Net F/T), an Intel RealSense D435i on V4L2, and the RT thread on the
+# A real RT box: the same Panda-like arm and flange payloads as boards/sim, driven over eight
+# classical SocketCAN interfaces of a PREEMPT_RT PC (one per joint, can2 for the ATI Net F/T;
+# classic CiA 301), an Intel RealSense D435i on V4L2, and the RT thread on the
 # isolated CPU 3 (kernel command line in deploy/docs/rt-box.md; the systemd unit pins
 # ius-control there). The URDF is the sim one until the arm's own identified model replaces it.
 name: rtbox
-description: PREEMPT_RT box, SocketCAN can0/can1 (FD) + can2 (F/T), ATI Mini45, D435i on V4L2
+description: PREEMPT_RT box, SocketCAN can0-can7 (one per joint, can2 F/T), ATI Mini45, D435i on V4L2
 simulated: false
 
 robot:
@@ -77,23 +77,33 @@ scan:                           # how a mesh becomes the scanning surface; rho_d
   rotation: {velocity: 0.5, acceleration: 1.0, jerk: 10.0}    # psi: rad/s, rad/s^2, rad/s^3
 
 buses:
-  # 1 kHz CST needs ~113 us of wire time per drive on CAN FD (1 Mbit/s arbitration, 5 Mbit/s
-  # data) against ~325 us on classical CAN: two FD buses carry the arm, the F/T sensor (classical,
-  # as the Net F/T speaks it) has its own. Worst-case loads: arm_a 52%, arm_b 40%, ft 34%.
-  # On the box: SocketCAN can0/can1 (CAN FD, `ip link set canN type can bitrate 1000000 dbitrate
-  # 5000000 fd on restart-ms 100`) and can2 (classical, `bitrate 1000000 restart-ms 100`).
-  - {name: arm_a, driver: socketcan, interface: can0, bitrate: 1000000, fd: true, data_bitrate: 5000000}
-  - {name: arm_b, driver: socketcan, interface: can1, bitrate: 1000000, fd: true, data_bitrate: 5000000}
+  # Classic CiA 301 on every bus (PDOs of at most 8 bytes): per drive and 1 kHz cycle, RPDO1
+  # (4 B), TPDO1 (8 B) and TPDO2 (4 B) take 325 us of worst-case wire time at 1 Mbit/s, the SYNC
+  # 55 us: two drives on one bus would need 71.8%, over the 70% limit, so each drive has its own
+  # bus (38.6%) and the F/T sensor too (33.5%): the box needs 8 classical CAN channels (e.g. two
+  # 4-channel SocketCAN PCIe cards), can2 stays the F/T's. Each: `ip link set canN type can
+  # bitrate 1000000 restart-ms 100` (deploy/docs/rt-box.md). `ius-control --check` prints it.
+  - {name: arm_a, driver: socketcan, interface: can0, bitrate: 1000000}
+  - {name: arm_b, driver: socketcan, interface: can1, bitrate: 1000000}
   - {name: ft, driver: socketcan, interface: can2, bitrate: 1000000}
+  - {name: arm_c, driver: socketcan, interface: can3, bitrate: 1000000}
+  - {name: arm_d, driver: socketcan, interface: can4, bitrate: 1000000}
+  - {name: arm_e, driver: socketcan, interface: can5, bitrate: 1000000}
+  - {name: arm_f, driver: socketcan, interface: can6, bitrate: 1000000}
+  - {name: arm_g, driver: socketcan, interface: can7, bitrate: 1000000}
 
 drives:
-  - {joint: panda_joint1, bus: arm_a, node_id: 1, gear_ratio: 100, encoder_counts_per_rev: 16384, rated_torque_mnm: 870}
-  - {joint: panda_joint2, bus: arm_a, node_id: 2, gear_ratio: 100, encoder_counts_per_rev: 16384, rated_torque_mnm: 870}
-  - {joint: panda_joint3, bus: arm_a, node_id: 3, gear_ratio: 100, encoder_counts_per_rev: 16384, rated_torque_mnm: 870}
-  - {joint: panda_joint4, bus: arm_a, node_id: 4, gear_ratio: 100, encoder_counts_per_rev: 16384, rated_torque_mnm: 870}
-  - {joint: panda_joint5, bus: arm_b, node_id: 5, gear_ratio: 100, encoder_counts_per_rev: 16384, rated_torque_mnm: 120}
-  - {joint: panda_joint6, bus: arm_b, node_id: 6, gear_ratio: 100, encoder_counts_per_rev: 16384, rated_torque_mnm: 120}
-  - {joint: panda_joint7, bus: arm_b, node_id: 7, gear_ratio: 100, encoder_counts_per_rev: 16384, rated_torque_mnm: 120}
+  # vendor_id / product_code: the identity 0x1018 each node must report. These are the
+  # emulator's: replace them with the drives' own (their EDS, [DeviceInfo] VendorNumber and
+  # ProductNumber) at commissioning; until then the master refuses the real drives, naming the
+  # values they report.
+  - {joint: panda_joint1, bus: arm_a, node_id: 1, gear_ratio: 100, encoder_counts_per_rev: 16384, rated_torque_mnm: 870, vendor_id: 0x49555300, product_code: 0x00000402}
+  - {joint: panda_joint2, bus: arm_b, node_id: 2, gear_ratio: 100, encoder_counts_per_rev: 16384, rated_torque_mnm: 870, vendor_id: 0x49555300, product_code: 0x00000402}
+  - {joint: panda_joint3, bus: arm_c, node_id: 3, gear_ratio: 100, encoder_counts_per_rev: 16384, rated_torque_mnm: 870, vendor_id: 0x49555300, product_code: 0x00000402}
+  - {joint: panda_joint4, bus: arm_d, node_id: 4, gear_ratio: 100, encoder_counts_per_rev: 16384, rated_torque_mnm: 870, vendor_id: 0x49555300, product_code: 0x00000402}
+  - {joint: panda_joint5, bus: arm_e, node_id: 5, gear_ratio: 100, encoder_counts_per_rev: 16384, rated_torque_mnm: 120, vendor_id: 0x49555300, product_code: 0x00000402}
+  - {joint: panda_joint6, bus: arm_f, node_id: 6, gear_ratio: 100, encoder_counts_per_rev: 16384, rated_torque_mnm: 120, vendor_id: 0x49555300, product_code: 0x00000402}
+  - {joint: panda_joint7, bus: arm_g, node_id: 7, gear_ratio: 100, encoder_counts_per_rev: 16384, rated_torque_mnm: 120, vendor_id: 0x49555300, product_code: 0x00000402}
 
 sensors:
   ft:
@@ -118,5 +128,39 @@ sensors:
     depth_unit_m: 0.001
     min_range_m: 0.16
     max_range_m: 3.0
-  markers: {dictionary: DICT_4X4_50, size_m: 0.04, ids: [0, 1, 2, 3]}
+    distortion: [0, 0, 0, 0, 0]   # k1 k2 p1 p2 k3 (OpenCV): D435 depth is rectified; set from the calibration
+  markers:
+    dictionary: DICT_4X4_50
+    size_m: 0.04
+    ids: [0, 1, 2, 3]           # 3 or more; any 3 seen once localise
+    detector: {corner_refinement: subpix, refinement_window_px: 4, adaptive_window_min_px: 3,
+               adaptive_window_max_px: 23, adaptive_window_step_px: 10,
+               min_marker_perimeter_rate: 0.03, max_corner_residual_m: 0.0015,
+               min_depth_pixels: 50}  # fewer valid depth pixels: the marker's PnP pose is used
 
+
+# Ultrasound: the GE 12L-RS on a GE LOGIQ e; its video output through a USB/HDMI capture device
+# (uvcvideo). Crop and spacing for a 5 cm depth preset: measure them on the machine's calibrated
+# ruler after any preset change.
+ultrasound:
+  source: v4l2
+  probe:
+    model: GE 12L-RS
+    aperture_m: 0.038
+    lines: 128
+    depth_m: 0.05
+    centre_frequency_hz: 10.0e6
+    image_to_probe: {xyz: [-0.018852, 0, 0], rpy: [1.5707963, 0, 0]}
+  display:
+    width: 128
+    height: 512
+  grabber:
+    device: /dev/video6
+    width: 1920
+    height: 1080
+    pixel_format: YUYV
+    fps: 30
+    crop: {x: 660, y: 140, width: 600, height: 790}   # the B-mode sector of the LOGIQ e screen
+    spacing_m: [6.33e-5, 6.33e-5]                     # 38 mm over 600 px
+  confidence: {alpha: 2.0, beta: 90, gamma: 0.05, downsample: 2, tolerance: 1.0e-4, max_iterations: 400, central_fraction: 0.5}
+  contact: {confidence_threshold: 0.976, step_m: 2.5e-4, frame_period_s: 0.05, max_depth_m: 0.006, force_max_n: 2.0}

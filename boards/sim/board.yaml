@@ -70,26 +70,39 @@ scan:                           # how a mesh becomes the scanning surface; rho_d
   orientation_smoothing_m: 0.006  # normals averaged over ~half the 12 mm probe face width
   chart_focus_radius_m: 0.04      # undistorted chart within 4 cm of the scan centre
   chart_s1_direction: [1, 0, 0]   # s1 along the base x axis (projected on the surface)
+  weld_tolerance_m: 1.0e-5        # ingest welds vertices closer than this (an unwelded STL)
+  region_radius_m: 0.15           # the scan region: within 15 cm of the chart origin ...
+  region_max_angle_deg: 90        # ... facing up (a closed or multi-sheet mesh is cut to it)
+  smooth_max_edge_m: 0.003        # Loop-subdivide a coarser mesh until its mean edge is below
+  envelope_bridge_radius_m: 0     # > 0: scan the envelope a probe face rests on (real cortex: 0.006)
   tangent: {velocity: 0.01, acceleration: 0.05, jerk: 0.5}    # (s1, s2): m/s, m/s^2, m/s^3
   normal: {velocity: 0.005, acceleration: 0.02, jerk: 0.2}    # d
   rotation: {velocity: 0.5, acceleration: 1.0, jerk: 10.0}    # psi: rad/s, rad/s^2, rad/s^3
 
 buses:
-  # 1 kHz CST needs ~113 us of wire time per drive on CAN FD (1 Mbit/s arbitration, 5 Mbit/s
-  # data) against ~325 us on classical CAN: two FD buses carry the arm, the F/T sensor (classical,
-  # as the Net F/T speaks it) has its own. Worst-case loads: arm_a 52%, arm_b 40%, ft 34%.
-  - {name: arm_a, driver: virtual, interface: ius-arm-a, bitrate: 1000000, fd: true, data_bitrate: 5000000}
-  - {name: arm_b, driver: virtual, interface: ius-arm-b, bitrate: 1000000, fd: true, data_bitrate: 5000000}
+  # Classic CiA 301 on every bus (PDOs of at most 8 bytes): per drive and 1 kHz cycle, RPDO1
+  # (4 B), TPDO1 (8 B) and TPDO2 (4 B) take 325 us of worst-case wire time at 1 Mbit/s, the SYNC
+  # 55 us: two drives on one bus would need 71.8%, over the 70% limit, so each drive has its own
+  # bus (38.6%) and the F/T sensor too (33.5%). `ius-control --check` prints the schedule.
+  - {name: arm_a, driver: virtual, interface: ius-arm-a, bitrate: 1000000}
+  - {name: arm_b, driver: virtual, interface: ius-arm-b, bitrate: 1000000}
   - {name: ft, driver: virtual, interface: ius-ft, bitrate: 1000000}
+  - {name: arm_c, driver: virtual, interface: ius-arm-c, bitrate: 1000000}
+  - {name: arm_d, driver: virtual, interface: ius-arm-d, bitrate: 1000000}
+  - {name: arm_e, driver: virtual, interface: ius-arm-e, bitrate: 1000000}
+  - {name: arm_f, driver: virtual, interface: ius-arm-f, bitrate: 1000000}
+  - {name: arm_g, driver: virtual, interface: ius-arm-g, bitrate: 1000000}
 
 drives:
-  - {joint: panda_joint1, bus: arm_a, node_id: 1, gear_ratio: 100, encoder_counts_per_rev: 16384, rated_torque_mnm: 870}
-  - {joint: panda_joint2, bus: arm_a, node_id: 2, gear_ratio: 100, encoder_counts_per_rev: 16384, rated_torque_mnm: 870}
-  - {joint: panda_joint3, bus: arm_a, node_id: 3, gear_ratio: 100, encoder_counts_per_rev: 16384, rated_torque_mnm: 870}
-  - {joint: panda_joint4, bus: arm_a, node_id: 4, gear_ratio: 100, encoder_counts_per_rev: 16384, rated_torque_mnm: 870}
-  - {joint: panda_joint5, bus: arm_b, node_id: 5, gear_ratio: 100, encoder_counts_per_rev: 16384, rated_torque_mnm: 120}
-  - {joint: panda_joint6, bus: arm_b, node_id: 6, gear_ratio: 100, encoder_counts_per_rev: 16384, rated_torque_mnm: 120}
-  - {joint: panda_joint7, bus: arm_b, node_id: 7, gear_ratio: 100, encoder_counts_per_rev: 16384, rated_torque_mnm: 120}
+  # vendor_id / product_code: the identity 0x1018 each node must report (the emulated drive's;
+  # 0x49555300 is no CiA-assigned vendor, so no real drive matches it by accident).
+  - {joint: panda_joint1, bus: arm_a, node_id: 1, gear_ratio: 100, encoder_counts_per_rev: 16384, rated_torque_mnm: 870, vendor_id: 0x49555300, product_code: 0x00000402}
+  - {joint: panda_joint2, bus: arm_b, node_id: 2, gear_ratio: 100, encoder_counts_per_rev: 16384, rated_torque_mnm: 870, vendor_id: 0x49555300, product_code: 0x00000402}
+  - {joint: panda_joint3, bus: arm_c, node_id: 3, gear_ratio: 100, encoder_counts_per_rev: 16384, rated_torque_mnm: 870, vendor_id: 0x49555300, product_code: 0x00000402}
+  - {joint: panda_joint4, bus: arm_d, node_id: 4, gear_ratio: 100, encoder_counts_per_rev: 16384, rated_torque_mnm: 870, vendor_id: 0x49555300, product_code: 0x00000402}
+  - {joint: panda_joint5, bus: arm_e, node_id: 5, gear_ratio: 100, encoder_counts_per_rev: 16384, rated_torque_mnm: 120, vendor_id: 0x49555300, product_code: 0x00000402}
+  - {joint: panda_joint6, bus: arm_f, node_id: 6, gear_ratio: 100, encoder_counts_per_rev: 16384, rated_torque_mnm: 120, vendor_id: 0x49555300, product_code: 0x00000402}
+  - {joint: panda_joint7, bus: arm_g, node_id: 7, gear_ratio: 100, encoder_counts_per_rev: 16384, rated_torque_mnm: 120, vendor_id: 0x49555300, product_code: 0x00000402}
 
 sensors:
   ft:
@@ -112,7 +125,15 @@ sensors:
     depth_unit_m: 0.001
     min_range_m: 0.16
     max_range_m: 3.0
-  markers: {dictionary: DICT_4X4_50, size_m: 0.04, ids: [0, 1, 2, 3]}
+    distortion: [0, 0, 0, 0, 0]   # k1 k2 p1 p2 k3 (OpenCV); the sim camera is an ideal pinhole
+  markers:
+    dictionary: DICT_4X4_50
+    size_m: 0.04
+    ids: [0, 1, 2, 3]           # 3 or more; any 3 seen once localise
+    detector: {corner_refinement: subpix, refinement_window_px: 4, adaptive_window_min_px: 3,
+               adaptive_window_max_px: 23, adaptive_window_step_px: 10,
+               min_marker_perimeter_rate: 0.03, max_corner_residual_m: 0.0015,
+               min_depth_pixels: 50}  # fewer valid depth pixels: the marker's PnP pose is used
 
 # The simulated plant (src/sim/plant): what MuJoCo adds to the bare URDF.
 plant:
@@ -136,3 +157,40 @@ plant:
     face_width_m: 0.012                # along probe_tcp y (elevation)
     samples_length: 20
     samples_width: 6
+
+# Ultrasound (src/ultrasound): a GE 12L-RS-like linear probe imaging the phantom of phantom.yaml
+# (the paper's gelatine brain phantom with olives, grapes, blueberries and screws) through the
+# convolution B-mode simulator.
+ultrasound:
+  source: sim
+  probe:
+    model: GE 12L-RS (simulated)
+    aperture_m: 0.038               # field of view of the 12L-RS
+    lines: 128
+    depth_m: 0.05
+    centre_frequency_hz: 10.0e6
+    # Image frame (pixel (0,0) = first line at the face) in probe_tcp: the nominal calibration.
+    image_to_probe: {xyz: [-0.018852, 0, 0], rpy: [1.5707963, 0, 0]}
+  display:
+    width: 128                      # one column per line: 0.297 mm
+    height: 512                     # 0.098 mm per row over 5 cm
+    gain_db: 0
+    dynamic_range_db: 60
+    tgc_db: [0, 4, 8, 12, 16, 20]   # 0..5 cm: compensates gelatine's 0.2 dB/(cm MHz) round trip
+  simulation:
+    seed: 12
+    psf_sigma_lateral_m: 1.5e-4     # ~0.35 mm FWHM: lambda x F-number 2 at 10 MHz
+    psf_sigma_axial_m: 8.0e-5       # ~0.19 mm FWHM: a 2.5-cycle pulse
+    psf_sigma_elevation_m: 5.0e-4   # slice thickness ~1.2 mm FWHM
+    noise_db: -45
+    coupling_gap_m: 5.0e-4          # gel film an element still couples through
+    reverberation_spacing_m: 7.0e-4 # lens/matching-layer round trip
+  phantom: phantom.yaml
+  confidence: {alpha: 2.0, beta: 90, gamma: 0.05, downsample: 2, tolerance: 1.0e-4, max_iterations: 400, central_fraction: 0.5}
+  # Image-guided contact (src/ultrasound/contact): d_d goes down step_m per image until the echo
+  # fraction of the central lines (1 - CE_sl / 20.72, the scan-line measure with its echo mask)
+  # reaches the threshold: 0.976 is the paper's CE_sl < 0.5. It decides rather than the mean
+  # central confidence, which at these settings does not separate (0.12 without contact, 0.11-0.13
+  # coupled) and at settings that separate it (beta 10) loses the per-line drop and the shadow.
+  # Gives up at d_d = -max_depth_m (into the undeformed surface) or at force_max_n.
+  contact: {confidence_threshold: 0.976, step_m: 2.5e-4, frame_period_s: 0.05, max_depth_m: 0.006, force_max_n: 2.0}

@@ -162,6 +162,8 @@ struct Drive {
   double encoder_counts_per_rev = 0.0;  // motor-side counts per motor revolution
   double rated_torque_mnm = 0.0;        // 0x6076, motor side
   int direction = 1;                    // +1 or -1: drive sign relative to the URDF axis
+  std::uint32_t vendor_id = 0;          // the identity 0x1018:01 the node must report
+  std::uint32_t product_code = 0;       // 0x1018:02
 };
 
 struct ForceTorqueSensor {
@@ -186,12 +188,28 @@ struct Camera {
   double depth_unit_m = 0.001;
   double min_range_m = 0.1;
   double max_range_m = 2.0;
+  // OpenCV's 5-parameter distortion model (k1, k2, p1, p2, k3) of the depth (and registered
+  // colour) image; optional `distortion:`, zero = an ideal pinhole.
+  std::array<double, 5> distortion{0, 0, 0, 0, 0};
+};
+
+// ArUco detector settings (optional `markers.detector:`); defaults suit a D435 at 0.3-0.6 m.
+struct MarkerDetector {
+  std::string corner_refinement = "subpix";  // "none", "subpix", "contour"
+  int refinement_window_px = 4;
+  int adaptive_window_min_px = 3;
+  int adaptive_window_max_px = 23;
+  int adaptive_window_step_px = 10;
+  double min_marker_perimeter_rate = 0.03;  // of the image's larger side
+  double max_corner_residual_m = 0.0015;    // plane fit: bound on any depth-based corner
+  int min_depth_pixels = 50;                // below this a marker falls back to its PnP pose
 };
 
 struct Markers {
   std::string dictionary;  // an OpenCV aruco dictionary name, e.g. DICT_4X4_50
   double size_m = 0.0;
-  std::vector<int> ids;
+  std::vector<int> ids;  // the markers the board names (3 or more, distinct)
+  MarkerDetector detector;
 };
 
 // The simulated plant (src/sim/plant): what MuJoCo adds to the bare URDF. Parsed from the
@@ -238,10 +256,134 @@ struct Scan {
   // centre); s1 is this direction projected on the tangent plane there.
   double chart_focus_radius_m = 0.04;
   Vector3 chart_s1_direction = Vector3::UnitX();
+  // Mesh preparation at ingest (issue 14): vertices closer than weld_tolerance_m are one (an
+  // unwelded STL becomes a surface); the scan region is the part within region_radius_m of the
+  // chart origin whose normals are within region_max_angle_deg of its facing direction (a
+  // closed or multi-sheet mesh is cut to it); a mesh whose mean edge is over smooth_max_edge_m
+  // is Loop-subdivided until it is not (0: never).
+  double weld_tolerance_m = 1e-5;
+  double region_radius_m = 0.15;
+  double region_max_angle_deg = 90.0;
+  double smooth_max_edge_m = 0.003;
+  // > 0: the controller scans the envelope a probe face rests on (folds narrower than twice this
+  // bridged, Gaussian-smoothed over envelope_smoothing_m, on a grid of envelope_spacing_m)
+  // instead of the exact mesh; for real, deeply folded cortex. 0: the exact (subdivided) mesh.
+  double envelope_bridge_radius_m = 0.0;
+  double envelope_spacing_m = 0.001;
+  double envelope_smoothing_m = 0.0015;
   // Setpoint generator limits per channel: (s1, s2) in m/s..., d in m/s..., psi in rad/s...
   MotionLimit tangent{0.01, 0.05, 0.5};
   MotionLimit normal{0.005, 0.02, 0.2};
   MotionLimit rotation{0.5, 1.0, 10.0};
+};
+
+// Ultrasound (board_ultrasound.cpp, optional `ultrasound:` section): the probe, the image, the
+// display chain, the simulator and its phantom file, confidence, image-guided contact and the
+// frame grabber of a real machine.
+struct UsProbe {
+  std::string model;
+  double aperture_m = 0.038;  // lateral extent of the array (GE 12L-RS: about 38 mm)
+  int lines = 128;            // scan lines, evenly spaced over the aperture
+  double depth_m = 0.05;      // imaging depth
+  double centre_frequency_hz = 10.0e6;
+  // The probe calibration: the image frame (us_frame.hpp) in the probe_tcp frame. Absent: the
+  // nominal one (image x along tcp x, image y along tcp z, pixel (0,0) at the face's first line).
+  Offset probe_T_image;
+};
+
+struct UsDisplay {
+  int width = 128;   // output columns (resampled from the lines when they differ)
+  int height = 512;  // output rows over depth_m
+  double gain_db = 0.0;
+  double dynamic_range_db = 60.0;  // log compression: this many dB below white is black
+  std::vector<double> tgc_db;      // gain at evenly spaced depths from 0 to depth_m (>= 2)
+};
+
+struct UsSimulation {  // the convolution simulator (src/ultrasound/bmode)
+  std::uint64_t seed = 1;              // scatterer field (fixed in the phantom) and noise
+  double psf_sigma_lateral_m = 1.5e-4;  // Gaussian PSF, 1 sigma, along the array
+  double psf_sigma_axial_m = 8.0e-5;    // along the beam (pulse envelope)
+  double psf_sigma_elevation_m = 5.0e-4;  // slice thickness
+  double noise_db = -60.0;              // electronic noise rms relative to gelatine speckle
+  double coupling_gap_m = 5.0e-4;       // an element couples within this gel film of the tissue
+  double reverberation_spacing_m = 7.0e-4;  // lens reverberation bands below the face
+};
+
+struct UsMaterial {
+  std::string name;
+  double echogenicity = 1.0;  // backscatter intensity relative to gelatine (0: anechoic)
+  double attenuation_db_per_cm_mhz = 0.2;
+  double speed_of_sound_m_s = 1540.0;
+  double density_kg_m3 = 1000.0;  // with the speed: acoustic impedance, hence reflections
+};
+
+enum class UsShape { kEllipsoid, kCylinder };
+
+struct UsInclusion {
+  std::string name;
+  std::string kind;   // olive, grape, blueberry, screw
+  int material = 0;   // index into UsPhantom::materials
+  UsShape shape = UsShape::kEllipsoid;
+  Offset pose;        // centre and orientation in the phantom frame
+  Vector3 semi_axes_m = Vector3::Zero();  // ellipsoid, along its local axes
+  double radius_m = 0.0, length_m = 0.0;  // cylinder, axis along its local z
+};
+
+enum class UsBody { kBrainDome, kSlab };
+
+struct UsPhantom {
+  std::filesystem::path file;  // absolute
+  std::string name;
+  Offset base_T_phantom;  // where the phantom stands in the robot base frame
+  UsBody body = UsBody::kBrainDome;
+  // Brain dome (geometry::BrainDomeParams, same meaning), or a slab whose top is z = height_m.
+  double length_m = 0.16, width_m = 0.13, height_m = 0.06, cap_cut = 0.3;
+  double sulcus_depth_m = 0.003, gyrus_wavelength_m = 0.022, fold_warp = 2.0, rim_taper = 0.15;
+  std::uint64_t dome_seed = 1;
+  int body_material = 0;     // index into materials
+  int support_material = 0;  // below z = 0 (the table)
+  std::vector<UsMaterial> materials;
+  std::vector<UsInclusion> inclusions;
+};
+
+struct UsConfidence {  // Karamalis et al. 2012 random-walk confidence, and the scan-line measure
+  double alpha = 2.0;    // Beer-Lambert attenuation over the normalised depth
+  double beta = 90.0;    // edge weight exp(-beta |dI|)
+  double gamma = 0.05;   // extra penalty on horizontal edges
+  int downsample = 2;    // the map is solved on rows / downsample (then upsampled)
+  double tolerance = 1.0e-4;  // relative residual of the sparse solve
+  int max_iterations = 400;
+  double central_fraction = 0.5;  // the central region: this fraction of the lines
+};
+
+struct UsContact {  // image-guided contact (src/ultrasound/contact)
+  double confidence_threshold = 0.5;  // mean confidence over the central region to hold at
+  double step_m = 2.5e-4;             // d_d decrement per image
+  double frame_period_s = 0.05;       // one image (and one decision) per period
+  double max_depth_m = 0.006;         // d_d below the start point at which it gives up
+  double force_max_n = 2.0;           // gives up at this force (below the contact limit)
+};
+
+struct UsGrabber {  // a real machine's video output through a V4L2 capture device
+  std::string device;
+  int width = 1920, height = 1080;
+  std::string pixel_format = "YUYV";
+  int fps = 30;
+  int crop_x = 0, crop_y = 0, crop_width = 0, crop_height = 0;  // the B-mode region (px)
+  double spacing_x_m = 0.0, spacing_y_m = 0.0;                  // of the cropped pixels
+};
+
+struct Ultrasound {
+  std::string source = "sim";  // "sim" (bmode simulator on the phantom) or "v4l2" (grabber)
+  UsProbe probe;
+  UsDisplay display;
+  UsConfidence confidence;
+  UsContact contact;
+  std::optional<UsSimulation> simulation;  // source sim
+  // The phantom file (absolute; empty: none), read and validated by loadUsPhantom: on demand,
+  // so board copies without it (tests' variants) still load.
+  std::filesystem::path phantom_file;
+  std::optional<UsGrabber> grabber;        // source v4l2
 };
 
 struct Board {
@@ -259,10 +401,15 @@ struct Board {
   std::optional<Camera> camera;
   std::optional<Markers> markers;
   std::optional<PlantConfig> plant;  // simulated boards only
+  std::optional<Ultrasound> ultrasound;
 
   const ToolFrame* frame(const std::string& frame_name) const;
   const Bus* bus(const std::string& bus_name) const;
 };
+
+// Loads and validates a phantom file (ultrasound.phantom; board_ultrasound.cpp). Throws
+// BoardError naming the file, the field path, the value and what was expected.
+UsPhantom loadUsPhantom(const std::filesystem::path& file);
 
 // Loads and validates <dir>/board.yaml (or a yaml file given directly). Throws BoardError naming
 // the file, the field path, the value found and what was expected; nothing partial is returned.

@@ -8,9 +8,9 @@ void parseBuses(const YamlField& field, std::vector<Bus>& buses) {
     item.allowKeys({"name", "driver", "interface", "bitrate", "fd", "data_bitrate"});
     Bus bus;
     bus.name = item.at("name").text();
-    bus.driver =
-        item.at("driver").oneOf({"virtual", "socketcan"}) == "virtual" ? BusDriver::kVirtual
-                                                                        : BusDriver::kSocketCan;
+    bus.driver = item.at("driver").oneOf({"virtual", "socketcan"}) == "virtual"
+                     ? BusDriver::kVirtual
+                     : BusDriver::kSocketCan;
     bus.interface = item.at("interface").text();
     bus.bitrate = static_cast<std::uint32_t>(item.at("bitrate").integerIn(10000, 1000000));
     if (auto fd = item.find("fd")) bus.fd = fd->boolean();
@@ -25,7 +25,7 @@ void parseBuses(const YamlField& field, std::vector<Bus>& buses) {
 void parseDrives(const YamlField& field, std::vector<Drive>& drives) {
   for (const auto& item : field.sequence()) {
     item.allowKeys({"joint", "bus", "node_id", "gear_ratio", "encoder_counts_per_rev",
-                    "rated_torque_mnm", "direction"});
+                    "rated_torque_mnm", "direction", "vendor_id", "product_code"});
     Drive drive;
     drive.joint = item.at("joint").text();
     drive.bus = item.at("bus").text();
@@ -37,6 +37,10 @@ void parseDrives(const YamlField& field, std::vector<Drive>& drives) {
       drive.direction = static_cast<int>(direction->integerIn(-1, 1));
       if (drive.direction == 0) direction->fail("+1 or -1");
     }
+    // CiA 301 identity: the master refuses a node that reports another drive.
+    drive.vendor_id = static_cast<std::uint32_t>(item.at("vendor_id").integerIn(0, 0xFFFFFFFFLL));
+    drive.product_code =
+        static_cast<std::uint32_t>(item.at("product_code").integerIn(0, 0xFFFFFFFFLL));
     drives.push_back(drive);
   }
 }

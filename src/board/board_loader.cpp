@@ -82,7 +82,7 @@ Board loadBoard(const std::filesystem::path& dir_or_file) {
   rejectDuplicateKeys(document, file.string(), "");
   const YamlField root(document, file.string(), "");
   root.allowKeys({"name", "description", "simulated", "robot", "control", "gains", "limits", "scan",
-                  "buses", "drives", "sensors", "plant"});
+                  "buses", "drives", "sensors", "plant", "ultrasound"});
 
   Board board;
   board.directory = std::filesystem::absolute(file).parent_path();
@@ -111,6 +111,8 @@ Board loadBoard(const std::filesystem::path& dir_or_file) {
   if (auto plant = root.find("plant")) parsePlant(*plant, board.plant.emplace());
   crossCheck(board, root);
   checkAgainstUrdf(board, root);
+  // After the limits: the contact force it may use stays below theirs.
+  if (auto us = root.find("ultrasound")) parseUltrasound(*us, board);
   return board;
 }
 

@@ -22,6 +22,9 @@ ForceTorqueSensor parseForceTorque(const YamlField& field);
 Camera parseCamera(const YamlField& field);
 Markers parseMarkers(const YamlField& field);
 void parsePlant(const YamlField& field, PlantConfig& plant);  // board_plant.cpp
+// The `ultrasound:` section and the phantom file it names (board_ultrasound.cpp); after the
+// limits (the contact force it may use stays below theirs). Fills board.ultrasound.
+void parseUltrasound(const YamlField& field, Board& board);
 // After every section is parsed: the URDF is a sound tree, the drives name its moving joints
 // base to flange, and the joint limits stay within its <limit>s (board_urdf.cpp).
 void checkAgainstUrdf(const Board& board, const YamlField& root);

@@ -145,6 +145,7 @@ TEST_CASE("a drive on an unknown bus is rejected", "[board][bad-input]") {
 
 TEST_CASE("two nodes with one id on one bus are rejected", "[board][bad-input]") {
   const auto dir = editedBoard("node", [](YAML::Node& b) {
+    b["drives"][1]["bus"] = b["drives"][0]["bus"];
     b["drives"][1]["node_id"] = b["drives"][0]["node_id"].as<int>();
   });
   CHECK_THAT(loadError(dir), Contains("drives[1].node_id") && Contains("not used by another node"));

@@ -118,12 +118,10 @@ TEST_CASE("startup checks: each check is one line with name, status and detail",
   CHECK_THAT(text, Contains("startup checks: ") && Contains(" 0 FAIL\n"));
 }
 
-TEST_CASE("startup checks: an 89% bus fails with its figure", "[startup][bus]") {
-  // All seven drives on arm_a (CAN FD 1/5 Mbit/s) at 1 kHz: 89% of the cycle on the wire.
+TEST_CASE("startup checks: a 71.8% bus fails with its figure", "[startup][bus]") {
+  // Joints 1 and 2 on arm_a (classical 1 Mbit/s) at 1 kHz: 718 of 1000 us on the wire.
   const auto dir =
-      test::simBoardVariant("bus_89", {{"bus: arm_b, node_id: 5", "bus: arm_a, node_id: 5"},
-                                       {"bus: arm_b, node_id: 6", "bus: arm_a, node_id: 6"},
-                                       {"bus: arm_b, node_id: 7", "bus: arm_a, node_id: 7"}});
+      test::simBoardVariant("bus_72", {{"bus: arm_b, node_id: 2", "bus: arm_a, node_id: 2"}});
   const auto checks = apps::runStartupChecks(dir, ProcessKind::kControl, devVm);
   int code = -1;
   const std::string text = printed(checks, &code);
@@ -131,11 +129,24 @@ TEST_CASE("startup checks: an 89% bus fails with its figure", "[startup][bus]") 
   CHECK(code == 1);
   const StartupCheck& arm_a = check(checks, "bus.arm_a");
   CHECK_FALSE(arm_a.ok);
-  CHECK_THAT(arm_a.detail, Contains("= 89.") && Contains("7 drive(s)") && Contains("limit 70%"));
+  CHECK_THAT(arm_a.detail, Contains("= 71.8%") && Contains("2 drive(s)") && Contains("limit 70%"));
   CHECK_THAT(text, Contains("\nbus.arm_a FAIL bus 'arm_a'"));
   CHECK(check(checks, "board").ok);  // the loader cannot know: the load is the schedule's figure
   // ius-sim puts the same traffic on its virtual buses: it refuses the board too.
   CHECK_FALSE(apps::startupChecksPassed(apps::runStartupChecks(dir, ProcessKind::kSim)));
+}
+
+TEST_CASE("startup checks: a drive bus with fd true fails naming the bus", "[startup][bus]") {
+  const auto dir = test::simBoardVariant(
+      "bus_fd", {{"interface: ius-arm-a, bitrate: 1000000}",
+                  "interface: ius-arm-a, bitrate: 1000000, fd: true, data_bitrate: 5000000}"}});
+  const auto checks = apps::runStartupChecks(dir, ProcessKind::kControl, devVm);
+  const std::string text = printed(checks);
+  INFO(text);
+  CHECK(check(checks, "board").ok);
+  CHECK_FALSE(check(checks, "bus").ok);
+  CHECK_THAT(check(checks, "bus").detail,
+             Contains("bus 'arm_a': fd = true") && Contains("classic CiA 301"));
 }
 
 TEST_CASE("startup checks: a bad board prints the loader's message", "[startup]") {

@@ -213,36 +213,3 @@ TEST_CASE("the player replays a log with its original spacing", "[can][candump]"
   CHECK(rest == 6);  // the can1 entry is filtered out
   CHECK(player.finished());
 }
-
-TEST_CASE("the recorder logs what a port sends and receives, readable as a log", "[can][candump]") {
-  const std::string name = "rec_" + std::to_string(getpid());
-  const std::string path = "/tmp/ius_rec_" + std::to_string(getpid()) + ".log";
-  VirtualBusPort::unlink(name);
-  ManualClock clock(1700000000 * kNsPerS);
-  VirtualBusOptions options;
-  options.clock = &clock;
-  VirtualBusPort a(name, options), b(name, options);
-  {
-    CandumpWriter writer(path);
-    RecordingPort recorded(a, writer, "can0", clock);
-    const std::uint8_t d[2] = {0xBE, 0xEF};
-    REQUIRE(recorded.send(makeFrame(0x201, d)) == SendStatus::kOk);
-    clock.advance(kNsPerMs);
-    b.send(makeFrame(0x181, d));
-    clock.advance(kNsPerMs);
-    Frame f;
-    REQUIRE(recorded.receive(f));
-    CHECK(writer.linesWritten() == 2);
-  }
-  const auto entries = readCandumpFile(path);
-  REQUIRE(entries.size() == 2);
-  CHECK(entries[0].frame.id() == 0x201);
-  CHECK(entries[0].frame.timestamp_ns == 1700000000 * kNsPerS);
-  CHECK(entries[1].frame.id() == 0x181);
-  CHECK(entries[1].frame.data()[1] == 0xEF);
-  // The receive stamp is the end of the frame on the wire.
-  CHECK(entries[1].frame.timestamp_ns > 1700000000 * kNsPerS + kNsPerMs);
-  CHECK(entries[1].frame.timestamp_ns < 1700000000 * kNsPerS + 2 * kNsPerMs);
-  std::remove(path.c_str());
-  VirtualBusPort::unlink(name);
-}

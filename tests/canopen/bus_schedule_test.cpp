@@ -1,5 +1,6 @@
-// Bus schedule: figures against a hand calculation, the sim board within 70%, and refusal of an
-// overloaded layout with the figures in the message.
+// Bus schedule: figures against a hand calculation, the sim and rtbox boards within 70% with
+// classic CiA 301 PDOs, refusal of an overloaded layout with the figures in the message and of
+// a drive on a CAN FD bus.
 #include <catch2/catch.hpp>
 
 #include "board/board.hpp"
@@ -59,20 +60,16 @@ TEST_CASE("seven classical CST drives on one bus: hand-calculated figures and re
   }
 }
 
-TEST_CASE("CAN FD bus figures and the F/T sensor's share", "[canopen][schedule]") {
-  board::Bus fd;
-  fd.name = "fd0";
-  fd.fd = true;
-  fd.data_bitrate = 5000000;
-  board::Bus ft;
+TEST_CASE("one classic drive per bus and the F/T sensor's share", "[canopen][schedule]") {
+  board::Bus arm, ft;
+  arm.name = "arm";
   ft.name = "ft";
-  const auto b = boardWith({fd, ft}, 4, true);
+  const auto b = boardWith({arm, ft}, 1, true);
   const auto s = canopen::computeBusSchedule(b);
   const auto& a = s.buses[0];
-  // RPDO1 FD 4 bytes: 34 nominal + (37 + 9 + 4 + 17 + 6 = 73) data bits at 5 Mbit/s = 48.6 us;
-  // TPDO1 FD 12 bytes: 34 + 153 / 5 = 64.6 us.
-  CHECK(a.drive_pdo_us == Approx(4 * (48.6 + 64.6)));
-  CHECK(a.sync_us == Approx(55));
+  // SYNC 55 + RPDO1 95 + TPDO1 135 + TPDO2 95 + heartbeat 6.5 = 386.5 us of 1000.
+  CHECK(a.drive_pdo_us == Approx(95 + 135 + 95));
+  CHECK(a.load_pct == Approx(38.65));
   // F/T: request 1 byte 65 us + two 8-byte replies 135 us each.
   CHECK(s.buses[1].ft_us == Approx(65 + 2 * 135));
   CHECK(s.buses[1].load_pct == Approx(33.5));
@@ -81,14 +78,48 @@ TEST_CASE("CAN FD bus figures and the F/T sensor's share", "[canopen][schedule]"
   auto slow = b;
   slow.ft->rate_hz = 500;
   CHECK(canopen::computeBusSchedule(slow).buses[1].ft_us == Approx((65 + 2 * 135) / 2.0));
+  // Two drives on one bus at 1 kHz: 55 + 2 x 325 + 13 = 718 us, over 70%.
+  const auto two = canopen::computeBusSchedule(boardWith({arm}, 2, false));
+  CHECK(two.buses[0].load_pct == Approx(71.8));
+  CHECK_THROWS_AS(canopen::requireFeasibleSchedule(two), canopen::BusOverloadError);
+  // At 500 Hz (drive-side interpolation) three fit: (55 + 3 x 325 + 3 x 13) / 2000.
+  auto half = boardWith({arm}, 3, false);
+  half.control.rate_hz = 500;
+  CHECK(canopen::computeBusSchedule(half).buses[0].load_pct == Approx(53.45));
 }
 
-TEST_CASE("the sim board's layout is feasible", "[canopen][schedule]") {
-  const auto b = board::loadBoard(IUS_BOARDS_DIR "/sim");
+TEST_CASE("a drive on a CAN FD bus is refused: the drives speak classic CiA 301",
+          "[canopen][schedule][issue16]") {
+  board::Bus fd;
+  fd.name = "fd0";
+  fd.fd = true;
+  fd.data_bitrate = 5000000;
+  CHECK_THROWS_WITH(canopen::computeBusSchedule(boardWith({fd}, 1, false)),
+                    Catch::Contains("bus 'fd0': fd = true") && Catch::Contains("joint 'j1'") &&
+                        Catch::Contains("classic CiA 301"));
+  // The F/T sensor alone on an FD-capable bus is fine (its frames are classical).
+  board::Bus arm;
+  arm.name = "arm";
+  auto b = boardWith({arm, fd}, 1, true);
+  CHECK(canopen::computeBusSchedule(b).buses[1].ft_us == Approx(65 + 2 * 135));
+}
+
+TEST_CASE("the rtbox board's schedule: at or under 70% on every bus at 1 kHz",
+          "[canopen][schedule][issue16]") {
+  const auto b = board::loadBoard(IUS_BOARDS_DIR "/rtbox");
   const auto s = canopen::computeBusSchedule(b);
-  for (const auto& t : s.buses) INFO(t.describe());
-  CHECK(s.max_load_pct <= 70.0);
-  CHECK(s.max_load_pct > 10.0);
+  REQUIRE(b.control.rate_hz == 1000);
+  int drive_buses = 0;
+  for (const auto& t : s.buses) {
+    INFO(t.describe());
+    CHECK(t.load_pct <= 70.0);
+    CHECK_FALSE(t.fd);
+    if (t.drives > 0) {
+      ++drive_buses;
+      CHECK(t.load_pct == Approx(38.65));
+    }
+  }
+  CHECK(drive_buses == 7);
   CHECK_NOTHROW(canopen::requireFeasibleSchedule(s));
 }
 

@@ -1,6 +1,6 @@
 // Fuzz target: the CANopen frame decoders on arbitrary frames: the expedited SDO client
-// (canopen/sdo.hpp) in the middle of a download or an upload, the PDO unpacking of both layouts
-// (pdo_layout.hpp) and the CiA 402 statusword decoding and state machine (cia402.hpp).
+// (canopen/sdo.hpp) in the middle of a download or an upload, the PDO unpacking of the classic CiA
+// 301 layout (pdo_layout.hpp) and the CiA 402 statusword decoding and state machine (cia402.hpp).
 // Input: byte 0 selects the transfer (bit 0 upload, bits 1-7 node id), then frames (see
 // fuzz::readFrame). Oracle: no crash or UB; a decode that fails leaves the sample untouched; the
 // SDO client ends in a defined status.
@@ -23,10 +23,10 @@ bool sameSample(const DriveSample& a, const DriveSample& b) {
 }
 
 void decodePdos(const can::Frame& frame) {
-  for (const bool fd : {false, true}) {
+  {
     DriveSample sample{0x1234, 5, 6, 7};
     const DriveSample before = sample;
-    if (!unpackTpdo1(frame, fd, sample) && !sameSample(sample, before)) std::abort();
+    if (!unpackTpdo1(frame, sample) && !sameSample(sample, before)) std::abort();
   }
   DriveSample sample{0x1234, 5, 6, 7};
   const DriveSample before = sample;

@@ -1,7 +1,8 @@
 // Fuzz target: the CANopen master's dispatch of arbitrary frames (canopen/master.hpp) through
 // start-up and the cycle. Two CiA 402 drive emulators answer the master on an in-memory bus, so
 // start-up can complete and the cycle runs; the fuzz input interleaves foreign frames with time:
-//   byte 0: bit 0 CAN FD layout, bit 1 the port reports bus-off from the middle of the input;
+//   byte 0: bit 0 the ports accept CAN FD frames (the layout is classic CiA 301 either way),
+//   bit 1 the port reports bus-off from the middle of the input;
 //   then records: op < 0x80: run (op % 16) + 1 cycles of 1 ms (startup() until ready, then
 //   cycle()); op >= 0x80: one frame (fuzz::readFrame) delivered to the master.
 // Oracle: no crash, no UB, no exception after construction; feedback stays finite; the drive
@@ -37,7 +38,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   fuzz::QueuePort master_port(fd);
   fuzz::QueuePort drive_ports[kDrives] = {fuzz::QueuePort(fd), fuzz::QueuePort(fd)};
   MasterConfig config;
-  config.fd = fd;
   config.drive_count = kDrives;
   std::unique_ptr<emulators::Cia402DriveEmulator> drives[kDrives];
   for (int i = 0; i < kDrives; ++i) {
@@ -47,10 +47,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     config.drives[i].units.gear_ratio = 100;
     config.drives[i].units.encoder_counts_per_rev = 16384;
     config.drives[i].units.rated_torque_mnm = 870;
+    config.drives[i].vendor_id = emulators::kEmulatorVendorId;
+    config.drives[i].product_code = emulators::kEmulatorProductCode;
     emulators::DriveEmulatorConfig emulator;
     emulator.node_id = static_cast<std::uint8_t>(i + 1);
     emulator.rated_torque_mnm = 870;
-    emulator.fd = fd;
     drives[i] = std::make_unique<emulators::Cia402DriveEmulator>(drive_ports[i], emulator);
   }
   Master master(master_port, config);

@@ -19,6 +19,12 @@ ius_add_test(test_operator_safety_rig
   LIBS ius_harness
   LABELS integration)
 
+# Issue 16 items 2 and 6 in the lockstep rig.
+ius_add_test(test_canopen_drives
+  SOURCES bus_rig.cpp test_canopen_drives.cpp
+  LIBS ius_harness
+  LABELS integration)
+
 if(TARGET ius-sim AND TARGET ius-control)
   ius_add_test(test_multiprocess
     SOURCES test_multiprocess.cpp
@@ -46,4 +52,13 @@ if(TARGET ius-sim AND TARGET ius-control)
   target_compile_definitions(test_process_loss PRIVATE IUS_SIM_BIN="$<TARGET_FILE:ius-sim>"
                                                        IUS_CONTROL_BIN="$<TARGET_FILE:ius-control>")
   add_dependencies(test_process_loss ius-sim ius-control)
+
+  # Issue 16 items 8 and 6: --candump on both processes, NMT pre-operational at the end.
+  ius_add_test(test_candump_processes
+    SOURCES test_candump_processes.cpp
+    LIBS ius_orchestrator ius_board ius_can
+    LABELS integration multiprocess)
+  target_compile_definitions(test_candump_processes PRIVATE IUS_SIM_BIN="$<TARGET_FILE:ius-sim>"
+                                                            IUS_CONTROL_BIN="$<TARGET_FILE:ius-control>")
+  add_dependencies(test_candump_processes ius-sim ius-control)
 endif()

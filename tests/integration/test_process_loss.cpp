@@ -174,7 +174,8 @@ TEST_CASE("process loss: ius-control killed in contact - the drives brake by the
   CHECK(sim.number("sim_drive_reaction_s") > 0.019);
   CHECK(sim.number("sim_drive_reaction_s") < 0.0225);
   CHECK(sim.text("sim_drive_loss").find("cause sync") != std::string::npos);
-  CHECK(sim.text("sim_drive_loss").find("emcy 0x8130") != std::string::npos);
+  // CiA 301 0x8100 (communication): a SYNC loss, not a heartbeat error (issue 16 item 7).
+  CHECK(sim.text("sim_drive_loss").find("emcy 0x8100") != std::string::npos);
   // The probe was in the tissue, is held still by the brakes and presses no harder.
   const double force_at_loss = sim.number("sim_contact_force_at_loss_n");
   CHECK(force_at_loss > 0.1);

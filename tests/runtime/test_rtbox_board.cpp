@@ -27,11 +27,11 @@ TEST_CASE("rtbox board: loads with the same loader as the sim board", "[runtime]
   CHECK(board.name == "rtbox");
   CHECK_FALSE(board.simulated);
   CHECK_FALSE(board.plant.has_value());
-  REQUIRE(board.buses.size() == 3);
+  // Classic CiA 301 on every bus (issue 16): one joint per bus (seven) plus the F/T bus.
+  REQUIRE(board.buses.size() == 8);
   for (const auto& bus : board.buses) CHECK(bus.driver == ius::board::BusDriver::kSocketCan);
+  for (const auto& bus : board.buses) CHECK_FALSE(bus.fd);
   CHECK(board.bus("arm_a")->interface == "can0");
-  CHECK(board.bus("arm_a")->fd);
-  CHECK(board.bus("arm_a")->data_bitrate == 5'000'000);
   CHECK(board.bus("ft")->interface == "can2");
   REQUIRE(board.ft.has_value());
   CHECK(board.ft->bus == "ft");

@@ -1,7 +1,8 @@
 // Issue 10 item 12 (the drive side): a CiA 402 drive emulator whose master stops, as a real
-// drive does, removes its torque and engages its brake by itself, reports EMCY 0x8130 with the
-// cause, and reaches Fault without any further SYNC. A bare host port plays the master with raw
-// frames on a virtual bus and a manual clock (1 ms SYNC, the drive polled every 50 us).
+// drive does, removes its torque and engages its brake by itself, reports the cause by EMCY (0x8100
+// for a lost SYNC, 0x8130 for a lost consumed heartbeat), and reaches Fault without any further
+// SYNC. A bare host port plays the master with raw frames on a virtual bus and a manual clock (1 ms
+// SYNC, the drive polled every 50 us).
 #include <catch2/catch.hpp>
 
 #include <unistd.h>
@@ -127,7 +128,7 @@ TEST_CASE(
   rig.ticks(20);  // 1 ms: the EMCY is on the wire
   REQUIRE(rig.emcys.size() == 1);
   const can::Frame& emcy = rig.emcys.front();
-  CHECK(can::getU16(emcy.data()) == emulators::kEmcyCommunicationLoss);
+  CHECK(can::getU16(emcy.data()) == emulators::kEmcySyncLoss);
   CHECK(emcy.data()[2] == 0x11);  // error register: generic + communication
   CHECK(emcy.data()[3] == static_cast<std::uint8_t>(emulators::CommLoss::kSync));
 
@@ -174,7 +175,7 @@ TEST_CASE("drive emulator: the controller heartbeat lost (0x1016) - torque off a
   CHECK(rig.drive->appliedTorquePermille() == 0);
   rig.ticks(20);
   REQUIRE_FALSE(rig.emcys.empty());
-  CHECK(can::getU16(rig.emcys.back().data()) == emulators::kEmcyCommunicationLoss);
+  CHECK(can::getU16(rig.emcys.back().data()) == emulators::kEmcyHeartbeatLoss);
   CHECK(rig.emcys.back().data()[3] == static_cast<std::uint8_t>(emulators::CommLoss::kHeartbeat));
 }
 

@@ -5,12 +5,17 @@
 // prints); an unknown name is an error that lists the known ones. The run starts and ends with
 // the 1-minute load average (bench_loadavg_start, bench_loadavg_end), so a reader can discard a
 // run taken on a loaded machine. --help exits 0, a bad argument 2.
+// The peers' OpenMP runtime reads OMP_WAIT_POLICY when it loads, before main: without it set,
+// ius-bench sets it to passive and re-executes itself, so idle OpenMP workers sleep instead of
+// spinning against the benchmark on a 2-core machine.
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <set>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 #include "bench/bench_list.hpp"
 #include "bench/bench_selection.hpp"
@@ -28,6 +33,10 @@ double oneMinuteLoadAverage() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (std::getenv("OMP_WAIT_POLICY") == nullptr) {
+    setenv("OMP_WAIT_POLICY", "passive", 1);
+    execv("/proc/self/exe", argv);  // returns only on failure: then run as we are
+  }
   std::string board_dir = ius::paths::defaultBoardDir().string();
   std::string only;
   bool list = false;

@@ -40,6 +40,11 @@ CanRobotIo::CanRobotIo(const board::Board& board, const CanRobotIoOptions& optio
       clock_(options.clock ? options.clock : &can::MonotonicClock::instance()),
       schedule_(canopen::computeBusSchedule(board)) {
   canopen::requireFeasibleSchedule(schedule_, options.load_limit_pct);
+  if (!options.candump_dir.empty()) {
+    // Monotonic stamps become wall-clock times; a simulated clock stays simulated time.
+    recorder_ = std::make_unique<can::CandumpRecorder>(
+        options.candump_dir, options.clock ? 0 : can::CandumpRecorder::monotonicToEpochNs());
+  }
   for (const board::Bus& bus : board.buses) {
     const std::vector<int> joints = canopen::drivesOnBus(board, bus.name);
     const bool ft_here = board.ft && board.ft->bus == bus.name;
@@ -47,6 +52,11 @@ CanRobotIo::CanRobotIo(const board::Board& board, const CanRobotIoOptions& optio
     BusMaster m;
     m.port = openPort(bus, options, clock_);
     can::Port* port = m.port.get();
+    if (recorder_) {
+      m.recording =
+          std::make_unique<can::RecordingPort>(*port, recorder_->addBus(bus.name), *clock_);
+      port = m.recording.get();
+    }
     if (!options.fault_spec.empty()) {
       m.faults = std::make_unique<can::FaultInjectingPort>(*port, options.fault_spec, *clock_);
       port = m.faults.get();
@@ -68,6 +78,11 @@ CanRobotIo::CanRobotIo(const board::Board& board, const CanRobotIoOptions& optio
       throw std::invalid_argument("F/T sensor bus '" + board.ft->bus + "' unknown");
     ft_port_ = openPort(*bus, options, clock_);
     can::Port* port = ft_port_.get();
+    if (recorder_) {
+      ft_recording_ =
+          std::make_unique<can::RecordingPort>(*port, recorder_->addBus(bus->name), *clock_);
+      port = ft_recording_.get();
+    }
     if (!options.fault_spec.empty()) {
       ft_faults_ = std::make_unique<can::FaultInjectingPort>(*port, options.fault_spec, *clock_);
       port = ft_faults_.get();
@@ -75,6 +90,7 @@ CanRobotIo::CanRobotIo(const board::Board& board, const CanRobotIoOptions& optio
     ft_ = std::make_unique<ft::AtiNetFtCanDriver>(*port, ftConfig(*board.ft));
     ft_own_bus_ = true;
   }
+  if (recorder_) recorder_->start();
 }
 
 CanRobotIo::~CanRobotIo() = default;
@@ -146,7 +162,8 @@ bool CanRobotIo::read(ipc::RobotStateSample& state) noexcept {
       newest = std::max(newest, f.stamp_ns);
       // Reporting: feedback received and the node alive, whatever its CiA 402 state.
       ok = ok && f.stamp_ns > 0 && !m.master->heartbeatLost(d);
-      enabled = enabled && f.state == canopen::DriveState::kOperationEnabled;
+      // Closed only through drives that apply what we send (bit 12; CiA 402 CST).
+      enabled = enabled && f.target_followed;
     }
   }
   drives_enabled_ = enabled && !masters_.empty();
@@ -172,6 +189,24 @@ void CanRobotIo::sendTorque(const std::array<double, 7>& tau) noexcept {
     m.master->sendOutputs(now);
   }
   if (ft_) ft_->requestSample(now);
+}
+
+bool CanRobotIo::shutdownCycle() {
+  const std::int64_t now = clock_->nowNs();
+  bool all = true;
+  for (auto& m : masters_) {
+    m.master->processInputs(now);
+    all = all && m.master->allInNmtState(canopen::NmtState::kPreOperational);
+  }
+  for (auto& m : masters_) {
+    m.master->setGoal(canopen::DriveGoal::kDisabled);
+    for (int d = 0; d < m.master->driveCount(); ++d) m.master->setTorque(d, 0.0);
+    if (!pre_operational_sent_) m.master->commandNmt(canopen::NmtCommand::kPreOperational);
+    m.master->sendOutputs(now);
+  }
+  pre_operational_sent_ = true;
+  if (ft_own_bus_) ft_->processInputs(now);
+  return all;
 }
 
 }  // namespace ius::apps

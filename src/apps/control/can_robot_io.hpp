@@ -6,8 +6,15 @@
 // disabled (brakes on) until enableTorque(): a started controller never moves the arm by itself.
 // Cycle (RT): read() drains the buses (TPDOs -> joint q/qdot/tau in SI units, the F/T reply),
 // sendTorque() queues the CST torques and sends the RPDOs, the SYNCs and the F/T request.
+// drivesEnabled() is true only while every drive is in Operation Enabled AND follows its target
+// (statusword bit 12 in CST): a drive that ignores the torque we send leaves the loop open, so
+// a reset is not acknowledged and a running loop sees drive_disabled (category-1 stop).
 // The F/T sensor is tared only on tareFt(), never on its own (the caller knows when the probe
 // is out of contact; this layer does not).
+// Shutdown (not RT, after the loop ended with torque off): shutdownCycle() sends NMT Enter
+// Pre-operational to every node and runs SYNC cycles until each heartbeat reports it.
+// Recording (candump_dir): one candump log per bus, `<dir>/<bus>.log`, from a RecordingPort
+// right on the backend port (below the fault injector: the log shows the wire).
 #include <array>
 #include <atomic>
 #include <cstdint>
@@ -19,6 +26,7 @@
 #include "control/core/robot_io.hpp"
 #include "drivers/can/clock.hpp"
 #include "drivers/can/fault_injecting_port.hpp"
+#include "drivers/can/recording_port.hpp"
 #include "drivers/canopen/bus_schedule.hpp"
 #include "drivers/canopen/master.hpp"
 #include "drivers/ft/ati_netft_can.hpp"
@@ -30,6 +38,7 @@ struct CanRobotIoOptions {
   std::string bus_prefix;             // virtual buses: prepended to the interface name
   std::string fault_spec;             // non-empty: every port wrapped in a fault injector
   double load_limit_pct = 70.0;
+  std::string candump_dir;  // non-empty: record every bus there
 };
 
 class CanRobotIo final : public core::RobotIo {
@@ -50,6 +59,9 @@ class CanRobotIo final : public core::RobotIo {
   void enableTorque() noexcept override;
   bool drivesEnabled() const noexcept override { return drives_enabled_; }
   void tareFt() noexcept override;
+  // Not RT: one shutdown cycle at the clock's now; true once every node is pre-operational.
+  bool shutdownCycle();
+  const can::CandumpRecorder* recorder() const { return recorder_.get(); }
   // Not RT: start from a stored tare (the caller checked its age).
   void setFtTareOffset(const ft::Wrench& offset) {
     if (ft_) ft_->setTareOffset(offset);
@@ -74,6 +86,7 @@ class CanRobotIo final : public core::RobotIo {
  private:
   struct BusMaster {
     std::unique_ptr<can::Port> port;
+    std::unique_ptr<can::RecordingPort> recording;
     std::unique_ptr<can::FaultInjectingPort> faults;
     std::unique_ptr<canopen::Master> master;
     std::vector<int> joints;  // board drive index (= joint index) of each master drive
@@ -85,13 +98,16 @@ class CanRobotIo final : public core::RobotIo {
   const board::Board& board_;
   const can::Clock* clock_;
   canopen::BusSchedule schedule_;
+  std::unique_ptr<can::CandumpRecorder> recorder_;  // outlives the ports that feed it
   std::vector<BusMaster> masters_;
   std::unique_ptr<can::Port> ft_port_;  // when the F/T has a bus of its own
+  std::unique_ptr<can::RecordingPort> ft_recording_;
   std::unique_ptr<can::FaultInjectingPort> ft_faults_;
   std::unique_ptr<ft::AtiNetFtCanDriver> ft_;
   bool ft_own_bus_ = false;
   bool torque_off_ = true;  // until enableTorque()
   bool drives_enabled_ = false;
+  bool pre_operational_sent_ = false;
   double joints_stamp_s_ = 0.0;
   double joints_newest_stamp_s_ = 0.0;
   double ft_stamp_s_ = 0.0;

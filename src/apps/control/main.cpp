@@ -5,7 +5,9 @@
 // the drives disabled, starts the non-RT threads (command socket, mesh ingest, logger drain) and
 // the RT thread on the board's CPU and priority. The controller starts latched `restarted`: the
 // operator's reset enables the drives (docs/safety-concept.md). A signal or the end of --duration
-// runs the category-1 stop before the loop ends; then the statistics are printed and exported.
+// runs the category-1 stop before the loop ends; then the nodes are put into NMT
+// Pre-operational (the drives stay disabled, their PDOs stop) and the statistics are printed
+// and exported. --candump DIR records every bus as a can-utils log (DIR/<bus>.log).
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -65,6 +67,7 @@ struct Options {
   double log_max_mb = 64.0;  // the RT log rotates at this size
   int log_keep = 8;          // rotated logs kept
   double tare_max_age_s = 3600.0;
+  std::string candump_dir;  // record every bus there
 };
 
 std::optional<int> parseOptions(int argc, char** argv, Options& options) {
@@ -101,6 +104,8 @@ std::optional<int> parseOptions(int argc, char** argv, Options& options) {
   app.add_option("--tare-max-age", options.tare_max_age_s, "oldest stored tare used, s")
       ->check(ius::cli::nonNegativeNumber())
       ->capture_default_str();
+  app.add_option("--candump", options.candump_dir,
+                 "record every CAN bus to DIR/<bus>.log (can-utils candump format)");
   if (const auto exit_code = ius::cli::parse(app, argc, argv)) return exit_code;
   options.rt = !no_rt;
   return std::nullopt;
@@ -211,6 +216,7 @@ int run(const Options& options, const ius::board::Board& board) {
     CanRobotIoOptions io_options;
     io_options.clock = sim_clock.get();
     io_options.bus_prefix = options.bus_prefix;
+    io_options.candump_dir = options.candump_dir;
     can_io = std::make_unique<CanRobotIo>(board, io_options);
     for (const auto& bus : can_io->schedule().buses) {
       std::fprintf(stderr, "ius-control: %s\n", bus.describe().c_str());
@@ -347,6 +353,25 @@ int run(const Options& options, const ius::board::Board& board) {
     }
     trigger.requestStop();
   }
+  // The loop has ended with torque off: the nodes go to NMT Pre-operational (CiA 301), on a
+  // fresh trigger of the same clock (the simulator waits for these cycles as for the loop's).
+  if (can_io && !loop.status().trigger_lost.load() && !loop.status().torque_on.load()) {
+    std::unique_ptr<runtime::CycleTrigger> shutdown_trigger;
+    if (sim_clock) {
+      shutdown_trigger = std::make_unique<SharedClockTrigger>(*sim_clock, *sim_done, period_ns);
+    } else {
+      shutdown_trigger = std::make_unique<runtime::WallClockTrigger>(period_ns);
+    }
+    runtime::CycleTick tick;
+    bool pre_operational = false;
+    // Two heartbeat periods (10 ms) are enough; 100 cycles bound it.
+    for (int c = 0; c < 100 && !pre_operational && shutdown_trigger->waitForCycle(tick); ++c) {
+      pre_operational = can_io->shutdownCycle();
+      shutdown_trigger->cycleDone(tick);
+    }
+    std::fprintf(stderr, "ius-control: NMT pre-operational %s\n",
+                 pre_operational ? "reported by every node" : "NOT confirmed by every node");
+  }
   if (loop.status().trigger_lost.load()) {
     std::fprintf(stderr, "ius-control: the cycle trigger was lost: %s\n", trigger.lostReason());
     exit_code = 1;
@@ -382,6 +407,10 @@ int run(const Options& options, const ius::board::Board& board) {
   if (can_io) {
     std::printf("master_events %llu count\n",
                 static_cast<unsigned long long>(can_io->masterEvents()));
+    if (can_io->recorder()) {
+      std::printf("candump_frames_dropped %llu count\n",
+                  static_cast<unsigned long long>(can_io->recorder()->framesDropped()));
+    }
   }
   std::printf(
       "meshes_swapped %llu count\nmeshes_rejected %llu count\n"

@@ -14,6 +14,7 @@
 // exits 0 with the figures of the loss (sim_controller_lost, sim_drive_reaction_s, ...).
 // Shared memory: the clocks and virtual buses are created fresh at start and unlinked at every
 // exit that runs the process's code (clean end, SIGTERM, SIGINT, an error).
+// --candump DIR records every bus as a can-utils log (DIR/<bus>.log) in simulated time.
 #include <time.h>
 
 #include <atomic>
@@ -63,6 +64,7 @@ struct Options {
   int silence_node = -1;
   double silence_at_s = 0.0;
   bool check = false;  // run the start-up checks, print them, exit
+  std::string candump_dir;
 };
 
 // nullopt: run with the options; else the exit code (help, bad arguments).
@@ -121,6 +123,8 @@ std::optional<int> parseOptions(int argc, char** argv, Options& o) {
   app.add_flag("--check", o.check,
                "run every start-up check (board, model, bus load), print each and exit: 0 if "
                "none failed, else 1");
+  app.add_option("--candump", o.candump_dir,
+                 "record every CAN bus to DIR/<bus>.log (can-utils candump format)");
   return ius::cli::parse(app, argc, argv);
 }
 
@@ -200,6 +204,7 @@ int run(const Options& o) {
   options.sync_loss_periods = o.sync_loss_periods;
   options.controller_heartbeat_node = o.controller_heartbeat_node;
   options.controller_heartbeat_ms = o.controller_heartbeat_ms;
+  options.candump_dir = o.candump_dir;
   options.start_q = o.start == "crown" ? sim::postureAboveSurface(robot, *built.model, scene.crown,
                                                                   o.height_m, posture)
                                        : posture;

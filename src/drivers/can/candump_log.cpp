@@ -250,30 +250,4 @@ bool CandumpPlayerPort::receive(Frame& frame) {
   return true;
 }
 
-RecordingPort::RecordingPort(Port& inner, CandumpWriter& writer, std::string interface,
-                             const Clock& clock, std::int64_t epoch_offset_ns)
-    : inner_(inner),
-      writer_(writer),
-      interface_(std::move(interface)),
-      clock_(clock),
-      epoch_offset_ns_(epoch_offset_ns) {}
-
-SendStatus RecordingPort::send(const Frame& frame) {
-  const SendStatus status = inner_.send(frame);
-  if (status == SendStatus::kOk) {
-    Frame stamped = frame;
-    stamped.timestamp_ns = clock_.nowNs() + epoch_offset_ns_;
-    writer_.write(stamped, interface_);
-  }
-  return status;
-}
-
-bool RecordingPort::receive(Frame& frame) {
-  if (!inner_.receive(frame)) return false;
-  Frame stamped = frame;
-  stamped.timestamp_ns += epoch_offset_ns_;
-  writer_.write(stamped, interface_);
-  return true;
-}
-
 }  // namespace ius::can

@@ -73,25 +73,6 @@ class CandumpPlayerPort final : public Port {
   PortCounters counters_;
 };
 
-// Wraps a port and logs every frame sent and received (sent ones stamped with the clock).
-// Writes to a file: use it where blocking I/O is acceptable (tools, tests, the simulator).
-class RecordingPort final : public Port {
- public:
-  RecordingPort(Port& inner, CandumpWriter& writer, std::string interface, const Clock& clock,
-                std::int64_t epoch_offset_ns = 0);
-  SendStatus send(const Frame& frame) override;
-  bool receive(Frame& frame) override;
-  PortStatistics statistics() const override { return inner_.statistics(); }
-  BusState state() const override { return inner_.state(); }
-  bool fdEnabled() const override { return inner_.fdEnabled(); }
-  const char* name() const override { return inner_.name(); }
-
- private:
-  Port& inner_;
-  CandumpWriter& writer_;
-  std::string interface_;
-  const Clock& clock_;
-  std::int64_t epoch_offset_ns_;
-};
+// Recording a live port into logs: recording_port.hpp (RecordingPort, CandumpRecorder).
 
 }  // namespace ius::can

@@ -31,12 +31,13 @@ MasterConfig masterConfigForBus(const board::Board& board, const std::string& bu
                                 " drives: expected 1.." + std::to_string(kMaxDrivesPerBus));
   }
   MasterConfig config;
-  config.fd = bus->fd;
   config.drive_count = static_cast<int>(drives.size());
   for (int k = 0; k < config.drive_count; ++k) {
     const board::Drive& d = board.drives[drives[k]];
     config.drives[k].node_id = static_cast<std::uint8_t>(d.node_id);
     config.drives[k].units = unitsOf(d);
+    config.drives[k].vendor_id = d.vendor_id;
+    config.drives[k].product_code = d.product_code;
   }
   return config;
 }

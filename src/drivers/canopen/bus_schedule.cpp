@@ -18,10 +18,12 @@ std::string BusTraffic::describe() const {
   std::snprintf(
       text, sizeof text,
       "bus '%s' (%u bit/s%s%s): %.1f us per %.1f us cycle = %.1f%% (%.0f nominal bit times: "
-      "SYNC %.1f us, %d drive(s) PDOs %.1f us, F/T %.1f us, heartbeats %.1f us)",
+      "SYNC %.1f us, %d drive(s) PDOs %.1f us%s, F/T %.1f us, heartbeats %.1f us)",
       bus.c_str(), rates.nominal, fd ? ", CAN FD data " : "",
       fd ? std::to_string(rates.data).c_str() : "", busy_us, cycle_us, load_pct, nominal_bits,
-      sync_us, drives, drive_pdo_us, ft_us, heartbeat_us);
+      sync_us, drives, drive_pdo_us,
+      drives > 0 ? " [classic CiA 301 per drive: RPDO1 4 B, TPDO1 8 B, TPDO2 4 B]" : "", ft_us,
+      heartbeat_us);
   return text;
 }
 
@@ -46,11 +48,15 @@ BusSchedule computeBusSchedule(const board::Board& board, const ScheduleOptions&
   };
   for (const auto& drive : board.drives) {
     BusTraffic& t = find(drive.bus, ("drive for joint '" + drive.joint + "'").c_str());
-    const PdoLayout layout = pdoLayout(t.fd);
+    if (t.fd) {
+      throw std::invalid_argument(
+          "bus '" + t.bus + "': fd = true but the drive for joint '" + drive.joint +
+          "' is on it: the drives speak classic CiA 301 (PDOs of at most 8 bytes, no CANopen "
+          "FD); set fd: false");
+    }
     ++t.drives;
-    t.drive_pdo_us +=
-        wireUs(layout.rpdo1_bytes, t.fd, t.rates) + wireUs(layout.tpdo1_bytes, t.fd, t.rates);
-    if (layout.tpdo2_bytes > 0) t.drive_pdo_us += wireUs(layout.tpdo2_bytes, t.fd, t.rates);
+    t.drive_pdo_us += wireUs(kRpdo1Bytes, false, t.rates) + wireUs(kTpdo1Bytes, false, t.rates) +
+                      wireUs(kTpdo2Bytes, false, t.rates);
     // One heartbeat (1 byte, classical) per producer period.
     t.heartbeat_us +=
         wireUs(1, false, t.rates) * (cycle_us / (options.heartbeat_period_ms * 1000.0));
@@ -87,7 +93,8 @@ void requireFeasibleSchedule(const BusSchedule& schedule, double limit) {
   if (!message.empty()) {
     throw BusOverloadError(
         "CAN bus schedule refused: " + message +
-        ". Spread the drives over more buses, use CAN FD, or lower control.rate_hz");
+        ". Spread the drives over more buses or lower control.rate_hz (with drive-side "
+        "interpolation)");
   }
 }
 

@@ -1,9 +1,11 @@
 #pragma once
 // The worst-case traffic each bus must carry per control cycle, from the board: the SYNC, each
-// drive's RPDO1 and TPDOs (pdo_layout.hpp), the F/T request and its two replies (scaled by the
-// F/T rate over the control rate), and the heartbeats (scaled by their period). Every frame is
-// counted at its worst-case stuffed length (frame_timing.hpp), FD data phases at the data rate.
-// Start-up refuses a board whose busiest bus exceeds the limit (70%), with the figures.
+// drive's classic CiA 301 RPDO1, TPDO1 and TPDO2 (pdo_layout.hpp), the F/T request and its two
+// replies (scaled by the F/T rate over the control rate), and the heartbeats (scaled by their
+// period). Every frame is counted at its worst-case stuffed length (frame_timing.hpp).
+// A drive on a bus with fd: true is refused (std::invalid_argument naming the bus and the
+// joint): there is no CANopen FD layout. Start-up refuses a board whose busiest bus exceeds the
+// limit (70%), with the figures.
 #include <stdexcept>
 #include <string>
 #include <vector>

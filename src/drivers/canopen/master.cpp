@@ -22,6 +22,8 @@ const char* masterEventName(MasterEvent event) {
       return "feedback lost";
     case MasterEvent::kBusOff:
       return "bus off";
+    case MasterEvent::kTargetIgnored:
+      return "target ignored";
   }
   return "unknown";
 }
@@ -31,10 +33,6 @@ Master::Master(can::Port& port, const MasterConfig& config) : port_(port), confi
     throw std::invalid_argument("CANopen master on '" + std::string(port.name()) +
                                 "': drive_count = " + std::to_string(config.drive_count) +
                                 ": expected 1.." + std::to_string(kMaxDrivesPerBus));
-  }
-  if (config.fd && !port.fdEnabled()) {
-    throw std::invalid_argument("CANopen master on '" + std::string(port.name()) +
-                                "': fd = true but the port has CAN FD disabled");
   }
   node_to_drive_.fill(-1);
   for (int i = 0; i < config.drive_count; ++i) {
@@ -56,7 +54,7 @@ Master::Master(can::Port& port, const MasterConfig& config) : port_(port), confi
     node_to_drive_[d.node_id] = static_cast<std::int8_t>(i);
     nodes_[i].config = d;
     nodes_[i].sdo = SdoClient(d.node_id, config.sdo_timeout_ns);
-    nodes_[i].writes = configurationWrites(d.node_id, config.fd, config.heartbeat_producer_ms);
+    nodes_[i].writes = configurationWrites(d.node_id, config.heartbeat_producer_ms);
   }
 }
 
@@ -114,7 +112,7 @@ void Master::dispatch(const can::Frame& frame, std::int64_t now_ns) {
     node.last_heartbeat_ns = now_ns;
     if (node.nmt == NmtState::kBootUp) node.booted = true;
     if (node.phase == Phase::kDone) {
-      if (node.nmt != NmtState::kOperational && !node.state_event) {
+      if (node.nmt != expected_nmt_ && !node.state_event) {
         node.state_event = true;
         raise(MasterEvent::kNodeStateChanged, drive, d[0], now_ns);
       }
@@ -124,17 +122,18 @@ void Master::dispatch(const can::Frame& frame, std::int64_t now_ns) {
     node.emcy.error_register = d[2];
     for (int i = 0; i < 5; ++i) node.emcy.manufacturer[i] = frame.size() > 3 + i ? d[3 + i] : 0;
     node.emcy.time_ns = now_ns;
+    node.emcy.active = node.emcy.error_code != emcy::kErrorReset;
     ++node.emcy.count;
     if (node.emcy.error_code != 0)
       raise(MasterEvent::kEmergency, drive, node.emcy.error_code, now_ns);
   } else if (function == kTpdoBase[0]) {
-    if (unpackTpdo1(frame, config_.fd, node.sample)) {
+    if (unpackTpdo1(frame, node.sample)) {
       node.tpdo1_seen = true;
       node.feedback.stamp_ns = frame.timestamp_ns != 0 ? frame.timestamp_ns : now_ns;
     } else {
       ++stats_.unexpected_frames;
     }
-  } else if (function == kTpdoBase[1] && !config_.fd) {
+  } else if (function == kTpdoBase[1]) {
     if (!unpackTpdo2(frame, node.sample)) ++stats_.unexpected_frames;
   } else if (function == kSdoTxBase) {
     node.sdo.onFrame(frame);
@@ -181,13 +180,23 @@ bool Master::stepStartup(int i, std::int64_t now) {
         node.nmt_sent_ns = now;
       }
       if (node.booted) {
-        node.write_index = 0;
+        node.identity_sub = kIdentityVendorId;
         node.sdo_sent = false;
-        enter(Phase::kConfigure);
+        node.retries = 0;
+        enter(Phase::kIdentity);
       } else if (now - node.phase_since_ns > config_.boot_timeout_ns) {
         fail(i, "no boot-up message (0x%03X) within %.0f ms of NMT reset communication",
              kHeartbeatBase + id, since_ms);
         return false;
+      }
+      return true;
+    case Phase::kIdentity:
+      if (!stepIdentity(i, now)) return false;
+      if (node.phase == Phase::kIdentity && node.identity_sub > kIdentityProductCode) {
+        node.write_index = 0;
+        node.sdo_sent = false;
+        node.retries = 0;
+        enter(Phase::kConfigure);
       }
       return true;
     case Phase::kConfigure: {
@@ -283,6 +292,53 @@ bool Master::stepStartup(int i, std::int64_t now) {
   return true;
 }
 
+// Reads 0x1018:01 (vendor id), then :02 (product code), and refuses a node that is not the
+// drive the board names: configuring a wrong drive is the commissioning error to catch.
+bool Master::stepIdentity(int i, std::int64_t now) {
+  Node& node = nodes_[i];
+  if (!node.sdo_sent) {
+    send(node.sdo.startUpload(kIdentity, node.identity_sub, now));
+    node.sdo_sent = true;
+    return true;
+  }
+  const SdoStatus s = node.sdo.poll(now);
+  can::Frame abort_frame;
+  if (node.sdo.takePendingAbort(abort_frame)) send(abort_frame);
+  if (s == SdoStatus::kBusy) return true;
+  if (s == SdoStatus::kTimedOut && node.retries < config_.sdo_retries) {
+    ++node.retries;
+    node.sdo_sent = false;
+    return true;
+  }
+  const bool vendor = node.identity_sub == kIdentityVendorId;
+  if (s == SdoStatus::kTimedOut) {
+    fail(i,
+         "SDO upload of the identity 0x1018:%02X (%s) got no answer within %.0f ms (%d attempts)",
+         node.identity_sub, vendor ? "vendor id" : "product code", config_.sdo_timeout_ns / 1e6,
+         config_.sdo_retries + 1);
+    return false;
+  }
+  if (s != SdoStatus::kDone) {
+    fail(i, "SDO upload of the identity 0x1018:%02X (%s) aborted with 0x%08X (%s)",
+         node.identity_sub, vendor ? "vendor id" : "product code", node.sdo.abortCode(),
+         abortCodeText(node.sdo.abortCode()));
+    return false;
+  }
+  const std::uint32_t expected = vendor ? node.config.vendor_id : node.config.product_code;
+  if (node.sdo.uploadedValue() != expected) {
+    fail(i,
+         "identity 0x1018:%02X %s = 0x%08X but the board says %s = 0x%08X: a different drive "
+         "is on this node id",
+         node.identity_sub, vendor ? "vendor id" : "product code", node.sdo.uploadedValue(),
+         vendor ? "vendor_id" : "product_code", expected);
+    return false;
+  }
+  ++node.identity_sub;
+  node.sdo_sent = false;
+  node.retries = 0;
+  return true;
+}
+
 StartupStatus Master::startup(std::int64_t now_ns) {
   if (failed_) return StartupStatus::kFailed;
   if (started_) return StartupStatus::kReady;
@@ -324,7 +380,19 @@ void Master::processInputs(std::int64_t now_ns) {
       fb.velocity_rad_s = u.velocityRadPerS(node.sample.velocity);
       fb.torque_nm = u.torqueNm(node.sample.torque);
       fb.state = decodeStatusword(node.sample.statusword);
+      fb.target_followed = fb.state == DriveState::kOperationEnabled &&
+                           (node.sample.statusword & kStatusTargetFollowed) != 0;
       node.tpdo1_seen = false;
+    }
+    // Enabled but not following: the torque we send is not applied, the loop is open.
+    if (fb.state == DriveState::kOperationEnabled && !fb.target_followed) {
+      if (++node.target_ignored_cycles >= config_.target_ignored_max && !node.target_event) {
+        node.target_event = true;
+        raise(MasterEvent::kTargetIgnored, i, node.sample.statusword, now_ns);
+      }
+    } else {
+      node.target_ignored_cycles = 0;
+      node.target_event = false;
     }
     const bool faulted =
         fb.state == DriveState::kFault || fb.state == DriveState::kFaultReactionActive;
@@ -376,11 +444,42 @@ void Master::sendOutputs(std::int64_t /*now_ns*/) {
         state == DriveState::kOperationEnabled && node.goal == DriveGoal::kOperationEnabled;
     node.command.target_torque =
         torque_allowed ? node.config.units.torquePermille(node.torque_request_nm) : 0;
-    send(packRpdo1(node.config.node_id, node.command, config_.fd));
+    if (send_rpdos_) send(packRpdo1(node.config.node_id, node.command));
   }
   send(can::makeFrame(kSyncId, {}));
   ++stats_.syncs_sent;
   sync_outstanding_ = true;
+}
+
+void Master::commandNmt(NmtCommand command) {
+  for (int i = 0; i < config_.drive_count; ++i) {
+    const std::uint8_t nmt[2] = {static_cast<std::uint8_t>(command), nodes_[i].config.node_id};
+    send(can::makeFrame(kNmtId, nmt));
+    nodes_[i].state_event = false;
+  }
+  switch (command) {
+    case NmtCommand::kStart:
+      expected_nmt_ = NmtState::kOperational;
+      break;
+    case NmtCommand::kStop:
+      expected_nmt_ = NmtState::kStopped;
+      break;
+    case NmtCommand::kPreOperational:
+      expected_nmt_ = NmtState::kPreOperational;
+      break;
+    case NmtCommand::kResetNode:
+    case NmtCommand::kResetCommunication:
+      expected_nmt_ = NmtState::kPreOperational;  // after the boot-up
+      break;
+  }
+  send_rpdos_ = expected_nmt_ == NmtState::kOperational;
+}
+
+bool Master::allInNmtState(NmtState state) const {
+  for (int i = 0; i < config_.drive_count; ++i) {
+    if (nodes_[i].nmt != state) return false;
+  }
+  return true;
 }
 
 bool Master::allOperationEnabled() const {

@@ -2,15 +2,23 @@
 // CANopen master for the drives on one bus, statically allocated (no heap after construction).
 //
 // Start-up (not RT; call startup() repeatedly until it returns kReady or kFailed):
-//   NMT reset communication -> wait for each node's boot-up -> configure the fixed PDO layout,
-//   CST mode and the heartbeat producer with expedited SDO downloads (aborts and timeouts fail
-//   start-up with a message naming node, object and abort code) -> read back the rated torque
-//   0x6076 and compare it with the board -> NMT start -> wait for heartbeat "operational".
+//   NMT reset communication -> wait for each node's boot-up -> read the identity 0x1018:01/02
+//   and refuse a node whose vendor id or product code is not the board's (a wrong drive on a
+//   node id) -> configure the classic CiA 301 PDO layout (pdo_layout.hpp), CST mode and the
+//   heartbeat producer with expedited SDO downloads (aborts and timeouts fail start-up with a
+//   message naming node, object and abort code) -> read back the rated torque 0x6076 and compare
+//   it with the board -> NMT start -> wait for heartbeat "operational".
 // Cycle (RT; processInputs, then the controller, then sendOutputs):
 //   processInputs: drains the port; TPDOs -> joint feedback in SI units; heartbeats (consumer
-//     with timeout); EMCY; detects missed feedback, drive faults, node state changes, bus-off.
+//     with timeout); EMCY (and its error reset 0x0000); detects missed feedback, drive faults,
+//     node state changes, bus-off, and a drive in Operation Enabled that ignores its target
+//     (statusword bit 12 = 0 in CST: followsTarget() is false at once, kTargetIgnored after
+//     target_ignored_max cycles).
 //   sendOutputs: per drive one RPDO1 (controlword from the CiA 402 state machine towards the goal,
 //     CST torque in per-mille of rated torque), then the SYNC.
+// Shutdown: commandNmt(kPreOperational) after torque is off (the category-1 stop's end): every
+//   node is sent NMT Enter Pre-operational, RPDOs stop (SYNC goes on), and the heartbeats are
+//   expected to report 0x7F from then on (no kNodeStateChanged for the commanded state).
 // Safety events go to a callback (called on the RT thread, once per occurrence).
 #include <array>
 #include <cstdint>
@@ -29,12 +37,14 @@ inline constexpr int kMaxDrivesPerBus = 8;
 struct MasterDriveConfig {
   std::uint8_t node_id = 0;
   DriveUnits units;
+  // The identity 0x1018 the node must report (CiA 301; the board's vendor_id / product_code).
+  std::uint32_t vendor_id = 0;
+  std::uint32_t product_code = 0;
 };
 
 struct MasterConfig {
   std::array<MasterDriveConfig, kMaxDrivesPerBus> drives{};
   int drive_count = 0;
-  bool fd = false;  // PDOs as CAN FD frames with the FD layout
   std::uint16_t heartbeat_producer_ms = 10;
   std::int64_t heartbeat_timeout_ns = 45'000'000;  // 4 producer periods lost in a row
   std::int64_t sdo_timeout_ns = 50'000'000;
@@ -43,6 +53,7 @@ struct MasterConfig {
   std::int64_t boot_timeout_ns = 1'000'000'000;
   std::uint32_t feedback_missed_max = 20;  // consecutive cycles without TPDO1 -> kFeedbackLost
   bool verify_rated_torque = true;
+  std::uint32_t target_ignored_max = 3;  // cycles enabled with bit 12 = 0 -> kTargetIgnored
 };
 
 enum class MasterEvent : std::uint8_t {
@@ -52,6 +63,7 @@ enum class MasterEvent : std::uint8_t {
   kDriveFault,        // statusword says fault / fault reaction (detail = statusword)
   kFeedbackLost,      // feedback_missed_max consecutive cycles without TPDO1
   kBusOff,            // the port went bus-off
+  kTargetIgnored,     // enabled in CST but statusword bit 12 = 0 (detail = statusword)
 };
 const char* masterEventName(MasterEvent event);
 
@@ -73,8 +85,9 @@ struct JointFeedback {
   double torque_nm = 0.0;
   DriveSample raw;  // drive units as received
   DriveState state = DriveState::kUnknown;
-  std::int64_t stamp_ns = 0;  // receive time of the last TPDO1
-  bool fresh = false;         // TPDO1 arrived since the last SYNC
+  bool target_followed = false;  // Operation Enabled and statusword bit 12 set (CST)
+  std::int64_t stamp_ns = 0;     // receive time of the last TPDO1
+  bool fresh = false;            // TPDO1 arrived since the last SYNC
   std::uint32_t consecutive_missed = 0;
   std::uint64_t missed_total = 0;
 };
@@ -85,6 +98,7 @@ struct EmergencyRecord {
   std::array<std::uint8_t, 5> manufacturer{};
   std::int64_t time_ns = 0;
   std::uint32_t count = 0;
+  bool active = false;  // the last EMCY was an error, not the error reset 0x0000
 };
 
 struct MasterStatistics {
@@ -112,6 +126,10 @@ class Master {
   void setGoal(DriveGoal goal);
   void setGoal(int drive, DriveGoal goal);
   void requestFaultReset(int drive);  // -1: every drive
+  // Sends the NMT command to every node now and expects the state it leads to from then on;
+  // RPDOs are sent only while the nodes are commanded operational. Not RT-critical (a few
+  // frames), allocation-free.
+  void commandNmt(NmtCommand command);
   void sendOutputs(std::int64_t now_ns);
   void cycle(std::int64_t now_ns) {
     processInputs(now_ns);
@@ -121,6 +139,10 @@ class Master {
   int driveCount() const { return config_.drive_count; }
   const JointFeedback& feedback(int drive) const { return nodes_[drive].feedback; }
   bool allOperationEnabled() const;
+  // Operation Enabled and following the target (bit 12): the loop is closed through the drive.
+  bool followsTarget(int drive) const { return nodes_[drive].feedback.target_followed; }
+  // Every node's last heartbeat reported `state`.
+  bool allInNmtState(NmtState state) const;
   NmtState nmtState(int drive) const { return nodes_[drive].nmt; }
   const EmergencyRecord& lastEmergency(int drive) const { return nodes_[drive].emcy; }
   bool heartbeatLost(int drive) const { return nodes_[drive].heartbeat_lost; }
@@ -133,6 +155,7 @@ class Master {
   enum class Phase : std::uint8_t {
     kReset,
     kWaitBoot,
+    kIdentity,
     kConfigure,
     kVerifyRated,
     kStart,
@@ -157,6 +180,9 @@ class Master {
     bool state_event = false;
     bool fault_event = false;
     bool feedback_event = false;
+    bool target_event = false;
+    std::uint32_t target_ignored_cycles = 0;
+    std::uint8_t identity_sub = 0;
     bool tpdo1_seen = false;
     EmergencyRecord emcy;
     JointFeedback feedback;
@@ -172,6 +198,7 @@ class Master {
   void drain(std::int64_t now_ns);
   void raise(MasterEvent event, int drive, std::uint32_t detail, std::int64_t now_ns);
   bool stepStartup(int drive, std::int64_t now_ns);
+  bool stepIdentity(int drive, std::int64_t now_ns);
   void fail(int drive, const char* format, ...);
 
   can::Port& port_;
@@ -186,6 +213,8 @@ class Master {
   bool started_ = false;
   bool sync_outstanding_ = false;
   bool bus_off_event_ = false;
+  NmtState expected_nmt_ = NmtState::kOperational;  // what a started node should report
+  bool send_rpdos_ = true;
   std::array<char, 256> error_{};
   MasterStatistics stats_;
 };

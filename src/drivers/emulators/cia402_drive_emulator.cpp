@@ -1,6 +1,7 @@
 #include "drivers/emulators/cia402_drive_emulator.hpp"
 
 #include <algorithm>
+#include <cstring>
 
 #include "drivers/canopen/sdo.hpp"
 
@@ -10,8 +11,9 @@ using namespace ius::canopen;
 
 namespace {
 constexpr std::uint16_t kConsumerHeartbeat = 0x1016;  // CiA 301; sub 1: node << 16 | time ms
-constexpr std::uint8_t kGenericError = 0x01;          // error register 0x1001 bits
-constexpr std::uint8_t kCommunicationError = 0x10;
+bool isTpdoComm(std::uint16_t index) {
+  return index >= kTpdoComm && index < kTpdoComm + 4;
+}
 }  // namespace
 
 Cia402DriveEmulator::Cia402DriveEmulator(can::Port& port, const DriveEmulatorConfig& config)
@@ -37,6 +39,11 @@ void Cia402DriveEmulator::reset(bool communication_only) {
   add(kDeviceType, 0, 4, kRo, false, 0x00020192);  // CiA 402 servo drive
   add(kErrorRegister, 0, 1, kRo, false, 0);
   add(kProducerHeartbeat, 0, 2, kRw, false, 0);
+  add(kIdentity, 0, 1, kRo, false, 4);
+  add(kIdentity, kIdentityVendorId, 4, kRo, false, config_.vendor_id);
+  add(kIdentity, kIdentityProductCode, 4, kRo, false, config_.product_code);
+  add(kIdentity, kIdentityRevision, 4, kRo, false, config_.revision);
+  add(kIdentity, kIdentitySerial, 4, kRo, false, config_.serial);
   add(kConsumerHeartbeat, 0, 1, kRo, false, 1);
   add(kConsumerHeartbeat, 1, 4, kRw, false,
       (static_cast<std::uint32_t>(config_.consumer_heartbeat_node) << 16) |
@@ -50,7 +57,8 @@ void Cia402DriveEmulator::reset(bool communication_only) {
     const auto comm = static_cast<std::uint16_t>(kTpdoComm + p),
                map = static_cast<std::uint16_t>(kTpdoMap + p);
     add(comm, 0, 1, kRo, false, 2);
-    add(comm, 1, 4, kRw, false, kTpdoBase[p] + config_.node_id + kPdoDisabledBit);
+    add(comm, 1, 4, kRw, false,
+        kTpdoBase[p] + config_.node_id + kPdoDisabledBit + kPdoNoRtrBit);  // no RTR
     add(comm, 2, 1, kRw, false, 0xFF);
     add(map, 0, 1, kRw, false, 0);
     for (std::uint8_t s = 1; s <= 8; ++s) add(map, s, 4, kRw, false, 0);
@@ -102,8 +110,14 @@ void Cia402DriveEmulator::send(const can::Frame& frame) {
   if (!silent_) port_.send(frame);
 }
 
+bool Cia402DriveEmulator::followsTarget() {
+  return state_ == DriveState::kOperationEnabled && !target_ignored_ &&
+         static_cast<std::int8_t>(get(kModesOfOperation, 0)) == kModeCst;
+}
+
 void Cia402DriveEmulator::syncStatusword() {
-  set(kStatusword, 0, statuswordFor(state_));
+  const std::uint16_t followed = followsTarget() ? kStatusTargetFollowed : 0;
+  set(kStatusword, 0, static_cast<std::uint16_t>(statuswordFor(state_) | followed));
   set(kModesDisplay, 0, get(kModesOfOperation, 0));
 }
 
@@ -124,32 +138,41 @@ void Cia402DriveEmulator::setFeedback(std::int32_t position, std::int32_t veloci
 }
 
 std::int16_t Cia402DriveEmulator::appliedTorquePermille() const {
-  if (state_ != DriveState::kOperationEnabled) return 0;
   auto self = const_cast<Cia402DriveEmulator*>(this);
-  if (static_cast<std::int8_t>(self->get(kModesOfOperation, 0)) != kModeCst) return 0;
+  if (!self->followsTarget()) return 0;
   const auto target = static_cast<std::int16_t>(self->get(kTargetTorque, 0));
   const auto limit = static_cast<std::int32_t>(self->get(kMaxTorque, 0));
   return static_cast<std::int16_t>(std::max(-limit, std::min<std::int32_t>(limit, target)));
 }
 
 void Cia402DriveEmulator::raiseFault(std::uint16_t code) {
-  raiseFault(code, kGenericError, 0);
+  raiseFault(code, 0);
 }
 
-void Cia402DriveEmulator::raiseFault(std::uint16_t code, std::uint8_t error_register,
-                                     std::uint8_t cause) {
+void Cia402DriveEmulator::sendEmcy(std::uint16_t code, std::uint8_t cause) {
+  const std::uint8_t reg = emcy::errorRegisterFor(code);
+  set(kErrorRegister, 0, reg);
+  error_active_ = code != emcy::kErrorReset;
+  last_emcy_code_ = code;
+  if (nmt_ == NmtState::kStopped) return;  // CiA 301: no EMCY in Stopped (the state is kept)
+  std::uint8_t frame[8] = {0, 0, reg, cause, 0, 0, 0, 0};
+  can::putU16(frame, code);
+  send(can::makeFrame(kEmcyBase + config_.node_id, frame));
+  ++emcys_;
+}
+
+void Cia402DriveEmulator::resetError() {
+  if (error_active_) sendEmcy(emcy::kErrorReset, 0);
+}
+
+void Cia402DriveEmulator::raiseFault(std::uint16_t code, std::uint8_t cause) {
   // The fault reaction: torque off and brake engaged now (appliedTorquePermille() and
   // brakeEngaged() follow the state), Fault once the reaction time has passed.
   state_ = DriveState::kFaultReactionActive;
   fault_reaction_ = true;
   fault_reaction_end_ns_ = now_ns_ + config_.fault_reaction_ns;
-  set(kErrorRegister, 0, error_register);
   syncStatusword();
-  std::uint8_t emcy[8] = {0, 0, error_register, cause, 0, 0, 0, 0};
-  can::putU16(emcy, code);
-  send(can::makeFrame(kEmcyBase + config_.node_id, emcy));
-  last_emcy_code_ = code;
-  ++emcys_;
+  sendEmcy(code, cause);
 }
 
 void Cia402DriveEmulator::onCommunicationLoss(CommLoss cause, std::int64_t now_ns) {
@@ -157,25 +180,22 @@ void Cia402DriveEmulator::onCommunicationLoss(CommLoss cause, std::int64_t now_n
     comm_loss_ = cause;
     comm_loss_at_ns_ = now_ns;
   }
-  const auto reg = static_cast<std::uint8_t>(kGenericError | kCommunicationError);
   const bool powered =
       state_ == DriveState::kOperationEnabled || state_ == DriveState::kQuickStopActive;
   if (powered) {
-    raiseFault(kEmcyCommunicationLoss, reg, static_cast<std::uint8_t>(cause));
+    raiseFault(emcyCodeFor(cause), static_cast<std::uint8_t>(cause));
     return;
   }
-  // Torque already off: report, no state change.
-  std::uint8_t emcy[8] = {0, 0, reg, static_cast<std::uint8_t>(cause), 0, 0, 0, 0};
-  can::putU16(emcy, kEmcyCommunicationLoss);
-  send(can::makeFrame(kEmcyBase + config_.node_id, emcy));
-  last_emcy_code_ = kEmcyCommunicationLoss;
-  ++emcys_;
+  // Torque already off: report, no state change (reset when the master is back).
+  sendEmcy(emcyCodeFor(cause), static_cast<std::uint8_t>(cause));
 }
 
 void Cia402DriveEmulator::applyControl(std::uint16_t controlword) {
   const DriveState before = state_;
   state_ = applyControlword(state_, controlword, controlword_);
   controlword_ = controlword;
+  // A fault reset cleared the fault: the error is gone (CiA 301 EMCY 0x0000).
+  if (before == DriveState::kFault && state_ != DriveState::kFault) resetError();
   // The SYNC watchdog runs from the moment the torque comes on, not from the last SYNC before.
   if (state_ == DriveState::kOperationEnabled && before != DriveState::kOperationEnabled) {
     last_sync_ns_ = std::max(last_sync_ns_, now_ns_);
@@ -223,18 +243,27 @@ void Cia402DriveEmulator::poll(std::int64_t now_ns) {
   for (int n = 0; n < 256 && port_.receive(frame); ++n) {
     if (frame.isError() || frame.isExtended() || frame.isRemote()) continue;
     const std::uint32_t id = frame.id();
-    if (id == kNmtId)
+    if (id == kNmtId) {
       onNmt(frame, now_ns);
-    else if (id == kSyncId)
+      continue;
+    }
+    if (id > kHeartbeatBase && id < kHeartbeatBase + 0x80 && frame.size() >= 1 &&
+        id - kHeartbeatBase == ((get(kConsumerHeartbeat, 1) >> 16) & 0x7F)) {
+      consumer_armed_ = true;
+      consumer_last_ns_ = now_ns;
+      // The lost master is back: a loss that changed no state is over.
+      if (error_active_ && comm_loss_ == CommLoss::kHeartbeat && state_ != DriveState::kFault &&
+          state_ != DriveState::kFaultReactionActive)
+        resetError();
+      continue;
+    }
+    if (nmt_ == NmtState::kStopped) continue;  // CiA 301: only NMT and error control
+    if (id == kSyncId)
       onSync();
     else if (id == kSdoRxBase + config_.node_id)
       onSdo(frame);
-    else if (id > kHeartbeatBase && id < kHeartbeatBase + 0x80 && frame.size() >= 1 &&
-             id - kHeartbeatBase == ((get(kConsumerHeartbeat, 1) >> 16) & 0x7F)) {
-      consumer_armed_ = true;
-      consumer_last_ns_ = now_ns;
-    } else if (nmt_ == NmtState::kOperational && id == (get(kRpdoComm, 1) & 0x7FF) &&
-               !(get(kRpdoComm, 1) & kPdoDisabledBit)) {
+    else if (nmt_ == NmtState::kOperational && id == (get(kRpdoComm, 1) & 0x7FF) &&
+             !(get(kRpdoComm, 1) & kPdoDisabledBit)) {
       std::memcpy(rpdo_data_.data(), frame.data(), frame.size());
       std::memset(rpdo_data_.data() + frame.size(), 0, rpdo_data_.size() - frame.size());
       rpdo_pending_ = true;
@@ -287,9 +316,11 @@ std::uint32_t Cia402DriveEmulator::checkWrite(Entry& e, std::uint32_t value) {
         return abort::kNotMappable;
       bits += m & 0xFF;
     }
-    if (bits > (config_.fd ? 512u : 64u)) return abort::kPdoTooLong;
+    if (bits > 64u) return abort::kPdoTooLong;  // classic CiA 301 PDO: 8 bytes
     return 0;
   }
+  if (isTpdoComm(e.index) && e.sub == 1 && !(value & kPdoNoRtrBit))
+    return abort::kValueRange;  // this drive answers no remote requests
   if (e.index == kModesOfOperation) {
     const auto mode = static_cast<std::int8_t>(value);
     if (mode != kModeCst && mode != kModeCsv && mode != kModeCsp) return abort::kValueRange;
@@ -375,10 +406,7 @@ void Cia402DriveEmulator::onSync() {
         value |= static_cast<std::uint32_t>(rpdo_data_[offset + b]) << (8 * b);
       offset += bytes;
       const auto index = static_cast<std::uint16_t>(m >> 16);
-      if (index == kControlword) {
-        applyControl(static_cast<std::uint16_t>(value));
-        if (state_ == DriveState::kSwitchOnDisabled) set(kErrorRegister, 0, 0);
-      }
+      if (index == kControlword) applyControl(static_cast<std::uint16_t>(value));
       set(index, static_cast<std::uint8_t>(m >> 8), value);
     }
   }
@@ -407,7 +435,7 @@ void Cia402DriveEmulator::sendTpdo(int pdo) {
     offset += bytes;
   }
   const std::span<const std::uint8_t> payload(data, offset);
-  send(config_.fd ? can::makeFdFrame(cob & 0x7FF, payload) : can::makeFrame(cob & 0x7FF, payload));
+  send(can::makeFrame(cob & 0x7FF, payload));
 }
 
 }  // namespace ius::emulators

@@ -1,17 +1,28 @@
 #pragma once
 // A CiA 402 servo drive as seen from the bus (device side), for the simulator and the
-// conformance tests: NMT slave with boot-up and heartbeat producer (0x1017), an expedited SDO
-// server over a small object dictionary (with the CiA 301 abort codes), generic PDO mapping
-// (the master's configuration really decides what is sent), synchronous PDOs on SYNC, EMCY,
-// and the device-side CiA 402 state machine in CST mode. The plant is outside: it reads the
-// commanded torque and writes back position, velocity and torque.
+// conformance tests, as strict as real drives are: NMT slave with boot-up and heartbeat producer
+// (0x1017), an expedited SDO server over a small object dictionary (with the CiA 301 abort
+// codes) including the identity 0x1018 (vendor id, product code, revision, serial), generic PDO
+// mapping of classic CiA 301 PDOs (at most 8 bytes; the master's configuration really decides
+// what is sent), synchronous PDOs on SYNC, EMCY, and the device-side CiA 402 state machine in
+// CST mode. The plant is outside: it reads the commanded torque and writes back position,
+// velocity and torque.
+// CiA 301 / 402 behaviour the master must cope with:
+//   - NMT Stopped: only NMT and the heartbeat; no SDO answers, no SYNC processing, no PDO, no EMCY.
+//   - TPDOs accept no remote request (frames with RTR are dropped): their COB-ID must keep bit 30
+//     set, a write that clears it is aborted (0x06090030).
+//   - Statusword bit 12 in CST with operation enabled: 1 while the drive follows the target
+//     torque, 0 when it ignores it (setTargetIgnored(): the target is then not applied).
+//   - EMCY: the error register carries the class bits of the code (errorRegisterFor); when the
+//     error goes away (fault reset, or the lost heartbeat comes back) EMCY 0x0000 "error reset"
+//     follows with the remaining error register.
 // Losing the master, as a real drive does: no SYNC for sync_timeout_ns while operation is
-// enabled, or no heartbeat from the consumed node (0x1016) within its time, is a communication
-// fault. The drive then removes the torque and engages the holding brake at once (the fault
-// reaction; brakeEngaged()), sends EMCY 0x8130 (CiA 301: life guard or heartbeat error; the
-// first manufacturer byte, EMCY byte 3, names the cause: 0x01 SYNC lost, 0x02 heartbeat lost)
-// and is in Fault fault_reaction_ns later, SYNC or not. Heartbeat consumption starts with the
-// first heartbeat seen from that node (CiA 301), so an unconfigured master cannot trip it.
+// enabled (EMCY 0x8100 communication error, manufacturer byte 0x01), or no heartbeat from the
+// consumed node (0x1016) within its time (EMCY 0x8130 heartbeat error, byte 0x02). The drive
+// then removes the torque and engages the holding brake at once (the fault reaction;
+// brakeEngaged()) and is in Fault fault_reaction_ns later, SYNC or not. Heartbeat consumption
+// starts with the first heartbeat seen from that node (CiA 301), so an unconfigured master
+// cannot trip it.
 // Statically allocated; poll() is allocation-free.
 #include <array>
 #include <cstdint>
@@ -22,12 +33,21 @@
 
 namespace ius::emulators {
 
+// The emulator's own identity (boards/sim names it): not a CiA-assigned vendor id ("IUS\0"), so
+// it can never match a real drive's.
+inline constexpr std::uint32_t kEmulatorVendorId = 0x49555300;
+inline constexpr std::uint32_t kEmulatorProductCode = 0x00000402;
+
 struct DriveEmulatorConfig {
   std::uint8_t node_id = 1;
   std::uint32_t rated_torque_mnm = 1000;     // 0x6076
   std::uint16_t max_torque_permille = 3000;  // 0x6072
-  bool fd = false;                           // send PDOs as CAN FD frames (bit-rate switch)
-  // While operation is enabled, no SYNC for this long is a communication fault (EMCY 0x8130):
+  // Identity 0x1018 (what the board's vendor_id / product_code are checked against).
+  std::uint32_t vendor_id = kEmulatorVendorId;
+  std::uint32_t product_code = kEmulatorProductCode;
+  std::uint32_t revision = 0x00010000;
+  std::uint32_t serial = 0;
+  // While operation is enabled, no SYNC for this long is a communication fault (EMCY 0x8100):
   // the drive removes torque if the master dies. 0 disables the watchdog.
   std::int64_t sync_timeout_ns = 50'000'000;
   // Consumer heartbeat time 0x1016:01 at start: the node whose heartbeat is watched and its
@@ -40,7 +60,14 @@ struct DriveEmulatorConfig {
 
 // Why a drive lost its master (EMCY byte 3, the first manufacturer-specific byte).
 enum class CommLoss : std::uint8_t { kNone = 0, kSync = 0x01, kHeartbeat = 0x02 };
-inline constexpr std::uint16_t kEmcyCommunicationLoss = 0x8130;  // CiA 301
+inline constexpr std::uint16_t kEmcySyncLoss = canopen::emcy::kCommunication;        // 0x8100
+inline constexpr std::uint16_t kEmcyHeartbeatLoss = canopen::emcy::kHeartbeatError;  // 0x8130
+// The heartbeat-loss code under its former name (tests/sim still use it).
+inline constexpr std::uint16_t kEmcyCommunicationLoss = kEmcyHeartbeatLoss;
+// The code a loss is reported with.
+constexpr std::uint16_t emcyCodeFor(CommLoss cause) {
+  return cause == CommLoss::kSync ? kEmcySyncLoss : kEmcyHeartbeatLoss;
+}
 
 class Cia402DriveEmulator {
  public:
@@ -64,7 +91,9 @@ class Cia402DriveEmulator {
   // The first loss of the master this drive detected (cause, bus time), kNone / -1 if none.
   CommLoss commLoss() const { return comm_loss_; }
   std::int64_t commLossAtNs() const { return comm_loss_at_ns_; }
-  std::uint16_t lastEmcyCode() const { return last_emcy_code_; }
+  std::uint16_t lastEmcyCode() const { return last_emcy_code_; }  // 0 after an error reset
+  // An error reported by EMCY and not yet reset by EMCY 0x0000.
+  bool errorActive() const { return error_active_; }
   std::uint64_t emcysSent() const { return emcys_; }
 
   // Faults the simulator or a test can raise.
@@ -78,6 +107,9 @@ class Cia402DriveEmulator {
   void setPositionOffset(std::int32_t counts) { position_offset_ = counts; }
   void setFeedbackFrozen(bool frozen) { feedback_frozen_ = frozen; }
   void setPdoSilent(bool silent) { pdo_silent_ = silent; }
+  // The drive ignores the target torque (statusword bit 12 = 0, nothing applied): e.g. a local
+  // limit or hand mode that took over.
+  void setTargetIgnored(bool ignored) { target_ignored_ = ignored; }
 
   std::uint64_t syncsSeen() const { return syncs_; }
   std::uint64_t rpdosApplied() const { return rpdos_; }
@@ -109,7 +141,10 @@ class Cia402DriveEmulator {
   void onSync();
   void sendTpdo(int pdo);
   void syncStatusword();
-  void raiseFault(std::uint16_t emcy_error_code, std::uint8_t error_register, std::uint8_t cause);
+  void raiseFault(std::uint16_t emcy_error_code, std::uint8_t cause);
+  void sendEmcy(std::uint16_t code, std::uint8_t cause);
+  void resetError();
+  bool followsTarget();
   void onCommunicationLoss(CommLoss cause, std::int64_t now_ns);
   void watchMaster(std::int64_t now_ns);
   void applyControl(std::uint16_t controlword);
@@ -131,6 +166,8 @@ class Cia402DriveEmulator {
   std::int32_t position_offset_ = 0;
   bool feedback_frozen_ = false;
   bool pdo_silent_ = false;
+  bool target_ignored_ = false;
+  bool error_active_ = false;
   bool fault_reaction_ = false;
   std::int64_t fault_reaction_end_ns_ = 0;
   bool consumer_armed_ = false;  // a heartbeat of the consumed node was seen

@@ -1,5 +1,6 @@
 #include "sim/bus_sim/bus_simulator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -53,17 +54,21 @@ BusSimulator::BusSimulator(const board::Board& board, const can::Clock& clock, S
   plant_step_ns_ = static_cast<std::int64_t>(std::llround(plant_->timestep() * 1e9));
   next_plant_step_ns_ = clock.nowNs() + plant_step_ns_;
 
+  if (!options.candump_dir.empty())
+    recorder_ = std::make_unique<can::CandumpRecorder>(options.candump_dir);
   for (const board::Drive& drive : board.drives) {
     DriveSlot slot;
     slot.port = openDevicePort(board, drive.bus, options.bus_prefix, clock);
+    can::Port* port = recorded(drive.bus, *slot.port, slot.recording);
     emulators::DriveEmulatorConfig config;
     config.node_id = static_cast<std::uint8_t>(drive.node_id);
     config.rated_torque_mnm = static_cast<std::uint32_t>(std::llround(drive.rated_torque_mnm));
-    config.fd = board.bus(drive.bus)->fd;
+    config.vendor_id = drive.vendor_id;  // the drive the board expects on this node
+    config.product_code = drive.product_code;
     config.sync_timeout_ns = options.sync_loss_periods * period_ns;
     config.consumer_heartbeat_node = static_cast<std::uint8_t>(options.controller_heartbeat_node);
     config.consumer_heartbeat_ms = static_cast<std::uint16_t>(options.controller_heartbeat_ms);
-    slot.emulator = std::make_unique<emulators::Cia402DriveEmulator>(*slot.port, config);
+    slot.emulator = std::make_unique<emulators::Cia402DriveEmulator>(*port, config);
     slot.units = canopen::unitsOf(drive);
     drives_.push_back(std::move(slot));
   }
@@ -77,9 +82,21 @@ BusSimulator::BusSimulator(const board::Board& board, const can::Clock& clock, S
     config.base_id = board.ft->base_id;
     config.counts_per_force = board.ft->counts_per_force;
     config.counts_per_torque = board.ft->counts_per_torque;
-    ft_ = std::make_unique<emulators::AtiFtEmulator>(*ft_port_, config);
+    ft_ = std::make_unique<emulators::AtiFtEmulator>(
+        *recorded(board.ft->bus, *ft_port_, ft_recording_), config);
   }
+  if (recorder_) recorder_->start();
   publishFeedback();
+}
+
+can::Port* BusSimulator::recorded(const std::string& bus, can::Port& port,
+                                  std::unique_ptr<can::RecordingPort>& recording) {
+  if (!recorder_ ||
+      std::find(recorded_buses_.begin(), recorded_buses_.end(), bus) != recorded_buses_.end())
+    return &port;
+  recorded_buses_.push_back(bus);
+  recording = std::make_unique<can::RecordingPort>(port, recorder_->addBus(bus), clock_);
+  return recording.get();
 }
 
 BusSimulator::~BusSimulator() = default;

@@ -8,7 +8,11 @@
 // While any drive is not in Operation Enabled its holding brake is engaged, and the plant's
 // brakes hold all joints. Each drive watches its master as a real one does (SYNC within
 // sync_loss_periods control periods, the controller's heartbeat if configured) and on a loss
-// removes its torque and engages its brake by itself (Cia402DriveEmulator).
+// removes its torque and engages its brake by itself (Cia402DriveEmulator). Each emulated drive
+// reports the identity (vendor id, product code) the board expects on its node.
+// Recording (candump_dir): one candump log per bus, `<dir>/<bus>.log`, from a RecordingPort on
+// the first device port of each bus (it receives everything the others send, and sends its
+// own), in simulated time, as the controller's logs are.
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -18,6 +22,7 @@
 #include "board/board.hpp"
 #include "drivers/can/can_port.hpp"
 #include "drivers/can/clock.hpp"
+#include "drivers/can/recording_port.hpp"
 #include "drivers/canopen/drive_units.hpp"
 #include "drivers/emulators/ati_ft_emulator.hpp"
 #include "drivers/emulators/cia402_drive_emulator.hpp"
@@ -39,6 +44,7 @@ struct BusSimOptions {
   // 0: not configured.
   int controller_heartbeat_node = 0;
   int controller_heartbeat_ms = 0;
+  std::string candump_dir;  // non-empty: record every bus there
 };
 
 // Names a virtual bus of the board: prefix + interface.
@@ -66,24 +72,32 @@ class BusSimulator {
   // have not been released and engaged again since the start.
   std::int64_t brakesEngagedAtNs() const { return brakes_engaged_at_ns_; }
   std::int64_t nowNs() const { return clock_.nowNs(); }
+  const can::CandumpRecorder* recorder() const { return recorder_.get(); }
 
  private:
   struct DriveSlot {
     std::unique_ptr<can::Port> port;
+    std::unique_ptr<can::RecordingPort> recording;
     std::unique_ptr<emulators::Cia402DriveEmulator> emulator;
     canopen::DriveUnits units;
   };
   void pollAll(std::int64_t now);
   void stepPlant();
   void publishFeedback();
+  // The port the emulator on `bus` talks through: recorded when it is the bus's first.
+  can::Port* recorded(const std::string& bus, can::Port& port,
+                      std::unique_ptr<can::RecordingPort>& recording);
 
   const board::Board& board_;
   const can::Clock& clock_;
   SetTime set_time_;
   BusSimOptions options_;
+  std::unique_ptr<can::CandumpRecorder> recorder_;  // outlives the ports that feed it
+  std::vector<std::string> recorded_buses_;
   std::unique_ptr<Plant> plant_;
   std::vector<DriveSlot> drives_;
   std::unique_ptr<can::Port> ft_port_;
+  std::unique_ptr<can::RecordingPort> ft_recording_;
   std::unique_ptr<emulators::AtiFtEmulator> ft_;
   std::int64_t plant_step_ns_ = 0;
   std::int64_t next_plant_step_ns_ = 0;

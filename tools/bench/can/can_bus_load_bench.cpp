@@ -52,7 +52,6 @@ IUS_BENCH(can_bus_load) {
         dc.node_id = config.drives[i].node_id;
         dc.rated_torque_mnm =
             static_cast<std::uint32_t>(config.drives[i].units.rated_torque_mnm + 0.5);
-        dc.fd = bus.fd;
         rig.drives.push_back(
             std::make_unique<emulators::Cia402DriveEmulator>(*rig.device_ports.back(), dc));
       }

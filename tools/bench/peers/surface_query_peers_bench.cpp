@@ -6,7 +6,7 @@
 // last answer as the hint) also warm. Each query is timed alone (the clock's own cost, measured
 // first, is subtracted), so medians and p99 come from the same samples.
 // Meshes: the 100k-triangle brain dome (the contract names) and the shipped real cortex
-// (../shared/data/cortex_hemisphere.ply, names prefixed `cortex_`; skipped if absent).
+// (data/cortex/cortex_hemisphere.ply, names prefixed `cortex_`).
 #include <malloc.h>
 
 #include <chrono>
@@ -234,12 +234,9 @@ void benchOneMesh(const std::string& mesh_prefix, const ius::geometry::TriangleM
                      ours.random_cold.p99_ns / ours.random_cold.median_ns, "x");
 }
 
+// The real cortex shipped with the project (data/cortex; IUS_CORTEX_DATA_DIR is set on ius-bench).
 std::filesystem::path sharedCortex() {
-#ifdef IUS_SHARED_DATA_DIR
-  return std::filesystem::path(IUS_SHARED_DATA_DIR) / "cortex_hemisphere.ply";
-#else
-  return {};
-#endif
+  return std::filesystem::path(IUS_CORTEX_DATA_DIR) / "cortex_hemisphere.ply";
 }
 
 }  // namespace

@@ -1,18 +1,21 @@
 // Perception figures on the sim work cell: plane localisation over 20 seeds, and TSDF fusion of
-// the same 60 rendered frames by our volume and by Open3D 0.16's UniformTSDFVolume (same ROI,
-// voxel, truncation and frames), each mesh cleaned the same way and compared to ground truth;
+// the same 60 rendered frames by our volume (free-space carving on) and by Open3D 0.16's
+// UniformTSDFVolume, ScalableTSDFVolume and tensor VoxelBlockGrid on the CPU (same ROI, voxel,
+// truncation and frames; bench/perception/open3d_tsdf_peers.hpp), every integrator at 1 and at 2
+// threads, each mesh cleaned the same way and compared to ground truth;
 // and the sparse volume on a room-scale scene (a 2.5 m room at 4 mm voxels).
 #include <chrono>
 #include <cmath>
 
-#include <open3d/camera/PinholeCameraIntrinsic.h>
+#include <cstdint>
+#include <memory>
+#include <random>
+#include <string>
+
 #include <open3d/geometry/Image.h>
-#include <open3d/geometry/RGBDImage.h>
-#include <open3d/geometry/TriangleMesh.h>
-#include <open3d/pipelines/integration/UniformTSDFVolume.h>
-#include <opencv2/imgproc.hpp>
 
 #include "bench/bench_registry.hpp"
+#include "bench/perception/open3d_tsdf_peers.hpp"
 #include "perception/core/camera_intrinsics.hpp"
 #include "perception/fusion/fusion_roi.hpp"
 #include "perception/fusion/marching_cubes.hpp"
@@ -42,16 +45,25 @@ Eigen::Isometry3d lookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& targ
   return pose;
 }
 
-std::shared_ptr<open3d::geometry::RGBDImage> toOpen3d(const RgbdFrame& frame) {
-  open3d::geometry::Image color, depth;
-  color.Prepare(frame.color.cols, frame.color.rows, 3, 1);
-  depth.Prepare(frame.depth.cols, frame.depth.rows, 1, 2);
-  cv::Mat rgb;
-  cv::cvtColor(frame.color, rgb, cv::COLOR_BGR2RGB);
-  std::memcpy(color.data_.data(), rgb.data, color.data_.size());
-  std::memcpy(depth.data_.data(), frame.depth.data, depth.data_.size());
-  return open3d::geometry::RGBDImage::CreateFromColorAndDepth(color, depth,
-                                                              1.0 / frame.depth_unit_m, 3.0, false);
+// The frame's depth as Open3D takes it, with every pixel whose point lies outside the ROI
+// (grown by nothing: the volumes are the ROI) blanked, and the extrinsic from the ROI's grid
+// frame (Open3D's world) to the camera.
+ius::bench::peers::Open3dDepthFrame depthInsideRoi(const RgbdFrame& frame,
+                                                   const CameraIntrinsics& k,
+                                                   const TsdfRoi& roi) {
+  auto depth = std::make_shared<open3d::geometry::Image>();
+  depth->Prepare(frame.depth.cols, frame.depth.rows, 1, 2);
+  const Eigen::Isometry3d grid_T_camera = roi.base_T_grid.inverse() * frame.base_T_camera;
+  auto* out = reinterpret_cast<std::uint16_t*>(depth->data_.data());
+  for (int v = 0; v < frame.depth.rows; ++v) {
+    for (int u = 0; u < frame.depth.cols; ++u) {
+      const std::uint16_t raw = frame.depth.at<std::uint16_t>(v, u);
+      const Eigen::Vector3d in_grid = grid_T_camera * (k.ray(u, v) * raw * frame.depth_unit_m);
+      const bool inside = (in_grid.array() >= 0.0).all() && (in_grid.array() <= roi.size_m.array()).all();
+      out[v * frame.depth.cols + u] = inside ? raw : 0;
+    }
+  }
+  return {depth, (frame.base_T_camera.inverse() * roi.base_T_grid).matrix()};
 }
 
 void addQuad(Mesh& mesh, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
@@ -205,42 +217,69 @@ IUS_BENCH(perception_localise_and_fuse) {
   const auto region = [&](const Eigen::Vector3d& p) {
     return (p - centre_true).dot(normal_true) > 0.003;
   };
+  const auto errorOf = [&](Mesh mesh) {
+    return meshError(cleanPhantomMesh(mesh, cleaning), scene.config().phantom, region);
+  };
 
-  TsdfVolume ours(roi, options);
-  const auto ours_start = Clock::now();
-  for (const auto& f : frames) ours.integrate(f, k);
-  const double ours_ms = msSince(ours_start) / kFrames;
-  const Mesh ours_mesh = cleanPhantomMesh(extractSurface(ours), cleaning);
-  const MeshErrorReport ours_error = meshError(ours_mesh, scene.config().phantom, region);
-
-  open3d::pipelines::integration::UniformTSDFVolume o3d(
-      resolution * options.voxel_m, resolution, options.truncation_m,
-      open3d::pipelines::integration::TSDFVolumeColorType::NoColor);
-  const open3d::camera::PinholeCameraIntrinsic o3d_k(k.width, k.height, k.fx, k.fy, k.cx, k.cy);
-  std::vector<std::shared_ptr<open3d::geometry::RGBDImage>> o3d_frames;
-  for (const auto& f : frames) o3d_frames.push_back(toOpen3d(f));
-  const auto o3d_start = Clock::now();
-  for (size_t i = 0; i < frames.size(); ++i) {
-    // Open3D's extrinsic maps its world (our grid frame) to the camera.
-    const Eigen::Matrix4d extrinsic =
-        (frames[i].base_T_camera.inverse() * roi.base_T_grid).matrix();
-    o3d.Integrate(*o3d_frames[i], o3d_k, extrinsic);
+  // Ours, with free-space carving on (as Open3D's integrators carve inside their blocks), at 1
+  // and 2 threads.
+  double ours_ms[2] = {0.0, 0.0};
+  Mesh ours_mesh;
+  for (int threads = 1; threads <= 2; ++threads) {
+    TsdfOptions run = options;
+    run.threads = threads;
+    run.carve_free_space = true;
+    TsdfVolume ours(roi, run);
+    const auto ours_start = Clock::now();
+    for (const auto& f : frames) ours.integrate(f, k);
+    ours_ms[threads - 1] = msSince(ours_start) / kFrames;
+    if (threads == 2) ours_mesh = extractSurface(ours);
   }
-  const double o3d_ms = msSince(o3d_start) / kFrames;
-  const auto o3d_raw = o3d.ExtractTriangleMesh();
-  Mesh o3d_mesh;
-  for (const auto& v : o3d_raw->vertices_) o3d_mesh.vertices.push_back(roi.base_T_grid * v);
-  for (const auto& t : o3d_raw->triangles_) o3d_mesh.triangles.push_back(t);
-  o3d_mesh = cleanPhantomMesh(o3d_mesh, cleaning);
-  const MeshErrorReport o3d_error = meshError(o3d_mesh, scene.config().phantom, region);
+  const MeshErrorReport ours_error = errorOf(ours_mesh);
 
-  ius::bench::report("tsdf_integrate_ms_per_frame", ours_ms, "ms");
-  ius::bench::report("open3d_uniform_tsdf_ms_per_frame", o3d_ms, "ms");
-  ius::bench::report("tsdf_vs_open3d_speedup", o3d_ms / ours_ms, "x");
+  // Open3D: the same frames with the depth outside the ROI blanked (Open3D takes no ROI), the
+  // same voxel, truncation and depth range, each integrator at 1 and 2 threads.
+  ius::bench::peers::Open3dTsdfSetup setup;
+  setup.width = k.width;
+  setup.height = k.height;
+  setup.fx = k.fx;
+  setup.fy = k.fy;
+  setup.cx = k.cx;
+  setup.cy = k.cy;
+  setup.depth_scale = 1.0 / board.camera->depth_unit_m;
+  setup.voxel_m = options.voxel_m;
+  setup.truncation_m = options.truncation_m;
+  setup.uniform_length_m = roi.size_m.x();
+  std::vector<ius::bench::peers::Open3dDepthFrame> o3d_frames;
+  for (const auto& f : frames) o3d_frames.push_back(depthInsideRoi(f, k, roi));
+  using ius::bench::peers::Open3dIntegrator;
+  double best_o3d_ms[2] = {1e300, 1e300};
+  for (const Open3dIntegrator integrator :
+       {Open3dIntegrator::kUniform, Open3dIntegrator::kScalable, Open3dIntegrator::kVoxelBlockGrid}) {
+    const std::string name = std::string("open3d_") + integratorName(integrator);
+    for (int threads = 1; threads <= 2; ++threads) {
+      const auto result = ius::bench::peers::runOpen3dTsdf(integrator, setup, o3d_frames, threads);
+      ius::bench::report(name + "_tsdf_ms_per_frame_" + std::to_string(threads) + "t",
+                         result.ms_per_frame, "ms");
+      best_o3d_ms[threads - 1] = std::min(best_o3d_ms[threads - 1], result.ms_per_frame);
+      if (threads == 2) {
+        Mesh o3d_mesh;
+        for (const auto& v : result.vertices) o3d_mesh.vertices.push_back(roi.base_T_grid * v);
+        for (const auto& t : result.triangles) o3d_mesh.triangles.push_back(t);
+        const MeshErrorReport o3d_error = errorOf(o3d_mesh);
+        ius::bench::report(name + "_mesh_rms_error_mm", o3d_error.rms_m * 1e3, "mm");
+        ius::bench::report(name + "_mesh_gt_coverage_2mm", o3d_error.coverage * 100.0, "%");
+      }
+    }
+  }
+
+  ius::bench::report("tsdf_integrate_ms_per_frame", ours_ms[1], "ms");
+  ius::bench::report("tsdf_integrate_ms_per_frame_1t", ours_ms[0], "ms");
+  ius::bench::report("tsdf_integrate_ms_per_frame_2t", ours_ms[1], "ms");
+  ius::bench::report("tsdf_vs_best_open3d_speedup_1t", best_o3d_ms[0] / ours_ms[0], "x");
+  ius::bench::report("tsdf_vs_best_open3d_speedup_2t", best_o3d_ms[1] / ours_ms[1], "x");
   ius::bench::report("mesh_rms_error_mm", ours_error.rms_m * 1e3, "mm");
   ius::bench::report("mesh_p95_error_mm", ours_error.p95_m * 1e3, "mm");
   ius::bench::report("mesh_gt_coverage_2mm", ours_error.coverage * 100.0, "%");
   ius::bench::report("mesh_triangles", double(ours_mesh.triangles.size()), "count");
-  ius::bench::report("open3d_mesh_rms_error_mm", o3d_error.rms_m * 1e3, "mm");
-  ius::bench::report("open3d_mesh_gt_coverage_2mm", o3d_error.coverage * 100.0, "%");
 }
