@@ -18,6 +18,7 @@ function(ius_add_cli_check target)
     set_tests_properties(ius_cli_${target} PROPERTIES LABELS "ci")
   endif()
 endfunction()
+ius_add_cli_check(ius-mesh-load --scale:abc --duration:x)
 ius_add_cli_check(ius-perception --views:abc --voxel-mm:1mm --budget:-5 --board)
 ius_add_cli_check(ius-handeye --poses:abc --seed:x --method:bogus --grid:5by4
                   --mount-error:1,2,3)

@@ -23,3 +23,6 @@ if(TARGET ius_bus_sim)
                                         ius_startup_checks)
   install(TARGETS ius-sim RUNTIME DESTINATION bin COMPONENT runtime)
 endif()
+
+# A lab's own surface file onto the mesh channel (issue 14 item 5).
+add_subdirectory(mesh_load)

@@ -17,11 +17,23 @@ void parseMotionLimit(const YamlField& field, MotionLimit& limit) {
 
 void parseScan(const YamlField& field, Scan& scan) {
   field.allowKeys({"orientation_smoothing_m", "chart_focus_radius_m", "chart_s1_direction",
-                   "tangent", "normal", "rotation"});
+                   "weld_tolerance_m", "region_radius_m", "region_max_angle_deg",
+                   "smooth_max_edge_m", "envelope_bridge_radius_m", "envelope_spacing_m",
+                   "envelope_smoothing_m", "tangent", "normal", "rotation"});
   if (auto f = field.find("orientation_smoothing_m"))
     scan.orientation_smoothing_m = f->numberIn(0.0, 0.05);
   if (auto f = field.find("chart_focus_radius_m")) scan.chart_focus_radius_m = f->positive();
   if (auto f = field.find("chart_s1_direction")) scan.chart_s1_direction = f->unitVector();
+  if (auto f = field.find("weld_tolerance_m")) scan.weld_tolerance_m = f->numberIn(0.0, 0.001);
+  if (auto f = field.find("region_radius_m")) scan.region_radius_m = f->positive();
+  if (auto f = field.find("region_max_angle_deg"))
+    scan.region_max_angle_deg = f->numberIn(1.0, 180.0);
+  if (auto f = field.find("smooth_max_edge_m")) scan.smooth_max_edge_m = f->numberIn(0.0, 0.05);
+  if (auto f = field.find("envelope_bridge_radius_m"))
+    scan.envelope_bridge_radius_m = f->numberIn(0.0, 0.05);
+  if (auto f = field.find("envelope_spacing_m")) scan.envelope_spacing_m = f->numberIn(1e-4, 0.01);
+  if (auto f = field.find("envelope_smoothing_m"))
+    scan.envelope_smoothing_m = f->numberIn(0.0, 0.02);
   if (auto f = field.find("tangent")) parseMotionLimit(*f, scan.tangent);
   if (auto f = field.find("normal")) parseMotionLimit(*f, scan.normal);
   if (auto f = field.find("rotation")) parseMotionLimit(*f, scan.rotation);

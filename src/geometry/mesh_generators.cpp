@@ -1,5 +1,6 @@
 #include "geometry/mesh_generators.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "geometry/ring_disk.hpp"
@@ -42,6 +43,35 @@ TriangleMesh makeSphereCap(const SphereCapParams& params) {
     const double azimuth = std::atan2(v.y(), v.x());
     v = params.radius * Eigen::Vector3d(std::sin(polar) * std::cos(azimuth),
                                         std::sin(polar) * std::sin(azimuth), std::cos(polar));
+  }
+  return mesh;
+}
+
+TriangleMesh makeEllipsoid(const EllipsoidParams& params) {
+  TriangleMesh mesh;
+  const int rings = std::max(params.rings, 2), segments = std::max(params.segments, 3);
+  mesh.vertices.emplace_back(0.0, 0.0, params.semi_axes.z());  // north pole
+  for (int r = 1; r < rings; ++r) {
+    const double theta = M_PI * r / rings;
+    for (int s = 0; s < segments; ++s) {
+      const double phi = 2.0 * M_PI * s / segments;
+      mesh.vertices.emplace_back(params.semi_axes.x() * std::sin(theta) * std::cos(phi),
+                                 params.semi_axes.y() * std::sin(theta) * std::sin(phi),
+                                 params.semi_axes.z() * std::cos(theta));
+    }
+  }
+  const int south = static_cast<int>(mesh.vertices.size());
+  mesh.vertices.emplace_back(0.0, 0.0, -params.semi_axes.z());
+  auto ring = [&](int r, int s) { return 1 + (r - 1) * segments + (s % segments); };
+  for (int s = 0; s < segments; ++s) {
+    mesh.triangles.emplace_back(0, ring(1, s), ring(1, s + 1));
+    mesh.triangles.emplace_back(south, ring(rings - 1, s + 1), ring(rings - 1, s));
+  }
+  for (int r = 1; r + 1 < rings; ++r) {
+    for (int s = 0; s < segments; ++s) {
+      mesh.triangles.emplace_back(ring(r, s), ring(r + 1, s), ring(r + 1, s + 1));
+      mesh.triangles.emplace_back(ring(r, s), ring(r + 1, s + 1), ring(r, s + 1));
+    }
   }
   return mesh;
 }

@@ -24,4 +24,13 @@ struct SphereCapParams {
 };
 TriangleMesh makeSphereCap(const SphereCapParams& params = {});
 
+// The closed ellipsoid (x/a)^2 + (y/b)^2 + (z/c)^2 = 1 centred at the origin, normals pointing
+// out, welded (one vertex at each pole): a whole closed organ surface.
+struct EllipsoidParams {
+  Eigen::Vector3d semi_axes = Eigen::Vector3d(0.07, 0.085, 0.06);  // m, a brain's size
+  int rings = 48;                                                  // latitude bands, pole to pole
+  int segments = 96;                                               // longitude
+};
+TriangleMesh makeEllipsoid(const EllipsoidParams& params = {});
+
 }  // namespace ius::geometry

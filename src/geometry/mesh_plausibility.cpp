@@ -130,6 +130,26 @@ MeshPlausibilityFigures measurePlausibility(const TriangleMesh& mesh, const Eige
   return figures;
 }
 
+std::string likelyUnitError(double extent_m, double min_extent_m, double max_extent_m) {
+  struct Unit {
+    const char* name;
+    double to_metres;
+  };
+  static constexpr Unit kUnits[] = {{"millimetres", 1e-3},
+                                    {"centimetres", 1e-2},
+                                    {"inches", 0.0254},
+                                    {"metres scaled to mm twice", 1e3}};
+  if (!(extent_m > 0.0) || !std::isfinite(extent_m)) return "";
+  for (const Unit& unit : kUnits) {
+    const double scaled = extent_m * unit.to_metres;
+    if (scaled >= min_extent_m && scaled <= max_extent_m) {
+      return std::string("likely ") + unit.name + ": x " + number(unit.to_metres) + " gives " +
+             number(scaled) + " m";
+    }
+  }
+  return "";
+}
+
 std::optional<std::string> checkPlausibility(const TriangleMesh& mesh,
                                              const PlausibilityLimits& limits,
                                              MeshPlausibilityFigures* figures_out) {
@@ -144,12 +164,16 @@ std::optional<std::string> checkPlausibility(const TriangleMesh& mesh,
 
   // Size and units first: a mesh in the wrong units fails everything else for that reason.
   if (f.extent_m > limits.max_extent_m) {
+    const std::string units = likelyUnitError(f.extent_m, limits.min_extent_m, limits.max_extent_m);
     return prefix + "huge: extent " + number(f.extent_m) + " m > max_extent_m " +
-           number(limits.max_extent_m) + " (wrong units? mm read as m is 1000x too large)";
+           number(limits.max_extent_m) + " (wrong units? " +
+           (units.empty() ? std::string("no common unit brings it into range") : units) + ")";
   }
   if (f.extent_m < limits.min_extent_m) {
+    const std::string units = likelyUnitError(f.extent_m, limits.min_extent_m, limits.max_extent_m);
     return prefix + "tiny: extent " + number(f.extent_m) + " m < min_extent_m " +
-           number(limits.min_extent_m) + " (smaller than the scan region)";
+           number(limits.min_extent_m) + " (smaller than the scan region" +
+           (units.empty() ? std::string("") : "; wrong units? " + units) + ")";
   }
   if (f.area_m2 < limits.min_area_m2) {
     return prefix + "tiny: area " + number(f.area_m2) + " m^2 < min_area_m2 " +

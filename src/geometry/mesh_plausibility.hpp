@@ -74,6 +74,12 @@ struct MeshPlausibilityFigures {
   double up_alignment = 0.0;  // area-weighted mean of n . up
 };
 
+// The likely unit error of a mesh whose largest side is `extent_m` "metres" against the expected
+// range: the first of millimetres, centimetres, inches (x 0.001, 0.01, 0.0254), or metres
+// scaled twice (x 1000), that brings it into [min_extent_m, max_extent_m], as
+// "likely millimetres: x 0.001 gives 0.166 m"; empty if none does.
+std::string likelyUnitError(double extent_m, double min_extent_m, double max_extent_m);
+
 // Measures a validated mesh against `up` (normalised here) and the significance fraction.
 MeshPlausibilityFigures measurePlausibility(const TriangleMesh& mesh, const Eigen::Vector3d& up,
                                             double significant_component_fraction = 0.01,

@@ -5,8 +5,9 @@ if(TARGET ius_bus_sim)  # the dome exactly as ius-sim builds it
   target_link_libraries(test_mesh_ingest PRIVATE ius_bus_sim)
   target_compile_definitions(test_mesh_ingest PRIVATE IUS_HAVE_BUS_SIM)
 endif()
-# The real cortex meshes (see their README); the tests that read them are built only when present.
-set(IUS_CORTEX_DATA_DIR "/work/shared/data" CACHE PATH "Directory of cortex_cap.ply and cortex_hemisphere.ply")
+# The real cortex meshes ship in data/cortex (see their README); the tests that read them are
+# built only when present.
+set(IUS_CORTEX_DATA_DIR "${CMAKE_SOURCE_DIR}/data/cortex" CACHE PATH "Directory of cortex_cap.ply and cortex_hemisphere.ply")
 if(EXISTS "${IUS_CORTEX_DATA_DIR}/cortex_cap.ply")
   target_compile_definitions(test_mesh_ingest PRIVATE IUS_CORTEX_DATA_DIR="${IUS_CORTEX_DATA_DIR}")
 endif()

@@ -10,3 +10,12 @@ ius_add_test(test_sim_master_loss
   SOURCES test_shared_clock_trigger.cpp test_drive_master_loss.cpp
   LIBS ius_control_app ius_device_emulators ius_can
   LABELS sim)
+
+# Issue 14 item 2: the closed loop on the real cortex cap (data/cortex, shipped in the repo; the
+# test skips with a message when the folder is missing).
+ius_add_test(test_cortex_closed_loop
+  SOURCES test_cortex_closed_loop.cpp
+  LIBS ius_procedure ius_geometry
+  LABELS integration)
+target_compile_definitions(test_cortex_closed_loop PRIVATE
+                           IUS_CORTEX_DATA_DIR="${CMAKE_SOURCE_DIR}/data/cortex")

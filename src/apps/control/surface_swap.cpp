@@ -5,6 +5,7 @@
 
 #include "control/surface/board_build_params.hpp"
 #include "control/surface/surface_model.hpp"
+#include "geometry/mesh_weld.hpp"
 
 namespace ius::apps {
 
@@ -14,6 +15,9 @@ geometry::PlausibilityLimits plausibilityLimitsFromBoard(const board::Board& boa
   if (table_normal.allFinite() && table_normal.norm() > 1e-9) limits.up = table_normal.normalized();
   const Eigen::Vector3d low = board.limits.workspace_min, high = board.limits.workspace_max;
   if ((high.array() > low.array()).all()) limits.workspace = Eigen::AlignedBox3d(low, high);
+  // The surface build cuts the scan region out of a closed mesh (issue 14), so a closed mesh is
+  // no longer refused here; what still cannot be charted the build refuses, naming why.
+  limits.refuse_closed = false;
   const double focus = board.scan.chart_focus_radius_m;
   if (std::isfinite(focus) && focus > 0.0) {
     limits.min_extent_m = focus;
@@ -41,6 +45,18 @@ geometry::PlausibilityLimits SurfaceSwap::limits() const {
 }
 
 std::optional<std::string> SurfaceSwap::checkPlausible(const geometry::TriangleMesh& mesh) const {
+  // Checked as the build will see it: welded with the board's tolerance (an unwelded STL is a
+  // surface after it; a soup that stays one is refused).
+  if (board_.scan.weld_tolerance_m > 0.0) {
+    geometry::TriangleMesh welded = mesh;
+    const geometry::WeldReport weld = geometry::weldVertices(welded, board_.scan.weld_tolerance_m);
+    if (auto refused = geometry::checkPlausibility(welded, limits())) {
+      return *refused + " (after welding " + std::to_string(weld.merged_vertices) +
+             " vertices with weld_tolerance_m " + std::to_string(board_.scan.weld_tolerance_m) +
+             ")";
+    }
+    return std::nullopt;
+  }
   return geometry::checkPlausibility(mesh, limits());
 }
 
@@ -52,12 +68,19 @@ std::optional<std::string> SurfaceSwap::swapIn(const geometry::TriangleMesh& mes
   for (const Eigen::Vector3d& v : mesh.vertices) {
     if (v.dot(up) > top.dot(up)) top = v;
   }
-  const surface::SurfaceBuildParams params = surface::buildParamsFromBoard(board_, top);
+  surface::SurfaceBuildParams params = surface::buildParamsFromBoard(board_, top);
+  params.region_facing = up;  // the scan region faces the localised plane's normal (or the table's)
   const surface::SurfaceBuildResult built = surface::buildSurfaceModel(mesh, params);
   if (!built.ok()) return "surface build: " + built.error;
   slot_.publish(built.model);
-  std::fprintf(stderr, "ius-control: surface swapped in (%zu triangles, built in %.0f ms)\n",
-               mesh.triangles.size(), built.model->build_timings.total_ms);
+  const surface::SurfaceModel::Preparation& prep = built.model->preparation;
+  std::fprintf(stderr,
+               "ius-control: surface swapped in (%zu triangles in, %zu vertices welded, %zu "
+               "outside the scan region, %d subdivision levels: %zu triangles with %zu boundary "
+               "and %zu non-manifold edges; built in %.0f ms)\n",
+               mesh.triangles.size(), prep.welded_vertices, prep.region_dropped,
+               prep.subdivision_levels, built.model->mesh.triangles.size(), prep.boundary_edges,
+               prep.non_manifold_edges, built.model->build_timings.total_ms);
   return std::nullopt;
 }
 

@@ -3,9 +3,12 @@
 // plausibility against the scene (geometry/mesh_plausibility.hpp, limits from the board), then
 // built into a SurfaceModel (chart origin: the vertex highest along the expected up, i.e. the
 // top of the phantom; chart and smoothing from the board's scan section) and published to the
-// SurfaceSlot the RT loop reads. A mesh refused by either step leaves the slot unchanged and
-// the reason is returned for MeshIngest to count and print. Non-RT; the methods may be called
-// from different threads (the plane is set by whoever localises it, the ingest checks).
+// SurfaceSlot the RT loop reads. Both steps see the mesh welded with the board's
+// scan.weld_tolerance_m; the build then cuts the scan region facing up out of it (a closed mesh
+// is accepted and cut) and Loop-subdivides facets over scan.smooth_max_edge_m. A mesh refused by
+// either step leaves the slot unchanged and the reason is returned for MeshIngest to count and
+// print. Non-RT; the methods may be called from different threads (the plane is set by whoever
+// localises it, the ingest checks).
 #include <Eigen/Core>
 #include <mutex>
 #include <optional>

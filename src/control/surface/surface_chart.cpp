@@ -147,8 +147,28 @@ std::optional<std::string> buildChart(const TriangleMesh& mesh, const ChartParam
     mean_normal +=
         (vertex(mesh, t, 1) - vertex(mesh, t, 0)).cross(vertex(mesh, t, 2) - vertex(mesh, t, 0));
   }
-  if (mean_normal.norm() < 1e-300) return std::string("mesh has no mean normal (closed mesh?)");
-  mean_normal.normalize();
+  if (params.projection_normal) {
+    if (!(params.projection_normal->allFinite() && params.projection_normal->norm() > 1e-12)) {
+      return std::string("chart projection_normal is not a direction");
+    }
+    mean_normal = params.projection_normal->normalized();
+  } else {
+    // |sum of area vectors| over the area: 1 for a plane, 0 for any closed surface.
+    double area = 0.0;
+    for (int t = 0; t < m; ++t) {
+      area += (vertex(mesh, t, 1) - vertex(mesh, t, 0))
+                  .cross(vertex(mesh, t, 2) - vertex(mesh, t, 0))
+                  .norm();
+    }
+    const double fraction = mean_normal.norm() / area;
+    if (!(fraction >= params.min_mean_normal_fraction)) {
+      return "the mesh has no facing direction: |mean normal| is " + std::to_string(fraction) +
+             " of its area (min_mean_normal_fraction " +
+             std::to_string(params.min_mean_normal_fraction) +
+             "): a closed or folded surface; cut the scan region out of it first";
+    }
+    mean_normal.normalize();
+  }
 
   // Snap the origin onto the surface (brute force: build time).
   int origin_triangle = 0;

@@ -24,6 +24,11 @@ struct ChartParams {
   // Infinity charts the whole mesh uniformly.
   double focus_radius = std::numeric_limits<double>::infinity();
   double outside_weight = 0.02;
+  // The initial projection's direction (unit or not): the scan region's facing direction. Unset:
+  // the mesh's area-weighted mean normal, which must then be at least min_mean_normal_fraction
+  // of the area (a closed surface's is round-off: it is refused, naming the figure).
+  std::optional<Eigen::Vector3d> projection_normal;
+  double min_mean_normal_fraction = 0.2;
   // ARAP converges fast from the projection: on the dome 4 iterations already meet the
   // [0.9, 1.1] criterion (99.9% of the area); more iterations buy little at 100k triangles.
   int max_iterations = 6;

@@ -12,6 +12,9 @@
 
 #include "control/surface/closest_point.hpp"
 #include "control/surface/orientation_field.hpp"
+#include "control/surface/scan_region.hpp"
+#include "geometry/loop_subdivision.hpp"
+#include "geometry/mesh_weld.hpp"
 
 namespace ius::surface {
 
@@ -86,6 +89,73 @@ SurfaceBuildResult buildSurfaceModel(geometry::TriangleMesh mesh,
   if (!(params.orientation_smoothing_m >= 0.0) || !std::isfinite(params.orientation_smoothing_m)) {
     result.error = "orientation_smoothing_m = " + std::to_string(params.orientation_smoothing_m) +
                    ": expected a finite value >= 0";
+    return result;
+  }
+  if (!(params.weld_tolerance_m >= 0.0) || !std::isfinite(params.weld_tolerance_m)) {
+    result.error = "weld_tolerance_m = " + std::to_string(params.weld_tolerance_m) +
+                   ": expected a finite value >= 0";
+    return result;
+  }
+  if (!(params.smooth_max_edge_m >= 0.0) || !std::isfinite(params.smooth_max_edge_m)) {
+    result.error = "smooth_max_edge_m = " + std::to_string(params.smooth_max_edge_m) +
+                   ": expected a finite value >= 0";
+    return result;
+  }
+  SurfaceModel::Preparation preparation;
+  try {
+    preparation.input_triangles = mesh.triangles.size();
+    if (params.weld_tolerance_m > 0.0) {
+      const geometry::WeldReport weld = geometry::weldVertices(mesh, params.weld_tolerance_m);
+      preparation.welded_vertices = weld.merged_vertices;
+      preparation.welded_triangles = weld.collapsed_triangles + weld.duplicate_triangles;
+      if (auto error = geometry::validateMesh(mesh, params.limits)) {
+        result.error = "mesh after the weld (tolerance " + std::to_string(params.weld_tolerance_m) +
+                       " m): " + *error;
+        return result;
+      }
+    }
+    preparation.facing = params.region_facing.value_or(Eigen::Vector3d::UnitZ());
+    ScanRegionParams region_params;
+    region_params.origin = params.chart.origin;
+    region_params.facing = params.region_facing;
+    region_params.radius_m = params.region_radius_m;
+    region_params.max_angle_deg = params.region_max_angle_deg;
+    if (std::isfinite(params.region_radius_m) || params.region_max_angle_deg < 180.0) {
+      ScanRegion region;
+      if (auto error = cutScanRegion(mesh, region_params, region)) {
+        result.error = *error;
+        return result;
+      }
+      preparation.region_dropped = region.dropped_triangles;
+      preparation.facing = region.facing;
+      mesh = std::move(region.mesh);
+    }
+    if (params.envelope) {
+      const Eigen::Vector3d facing = preparation.facing;
+      geometry::TriangleMesh envelope;
+      if (auto error =
+              buildEnvelope(mesh, facing, params.chart.s1_direction, *params.envelope, envelope)) {
+        result.error = *error;
+        return result;
+      }
+      mesh = std::move(envelope);
+      preparation.envelope = true;
+      if (auto error = geometry::validateMesh(mesh, params.limits)) {
+        result.error = "mesh of the envelope: " + *error;
+        return result;
+      }
+    }
+    if (params.smooth_max_edge_m > 0.0) {
+      mesh = geometry::subdivideToEdgeLength(std::move(mesh), params.smooth_max_edge_m, 3,
+                                             params.limits.max_triangles,
+                                             &preparation.subdivision_levels);
+      if (auto error = geometry::validateMesh(mesh, params.limits)) {
+        result.error = "mesh after the subdivision: " + *error;
+        return result;
+      }
+    }
+  } catch (const std::exception& error) {
+    result.error = std::string("out of resources while preparing the mesh: ") + error.what();
     return result;
   }
   try {
@@ -219,10 +289,42 @@ SurfaceBuildResult buildSurfaceModel(geometry::TriangleMesh mesh,
     model->build_timings.normals_ms = millisecondsSince(build_start);
     // Chart.
     const auto chart_start = std::chrono::steady_clock::now();
-    const std::optional<std::string> chart_error = buildChart(mesh, params.chart, model->chart);
+    ChartParams chart_params = params.chart;
+    // The chart projects along the region's facing direction, not the round-off of a mean.
+    if (!chart_params.projection_normal &&
+        (std::isfinite(params.region_radius_m) || params.region_max_angle_deg < 180.0)) {
+      chart_params.projection_normal = preparation.facing;
+    }
+    const std::optional<std::string> chart_error = buildChart(mesh, chart_params, model->chart);
     if (chart_error) {
       result.error = "chart: " + *chart_error;
       return result;
+    }
+    {
+      // What cannot be flattened cannot be scanned: the chart must be one-to-one where the
+      // probe goes.
+      std::size_t in_focus = 0, flipped = 0;
+      for (std::size_t t = 0; t < m; ++t) {
+        const Eigen::Vector3i& tri = mesh.triangles[t];
+        const Eigen::Vector3d centroid = (mesh.vertices[static_cast<std::size_t>(tri[0])] +
+                                          mesh.vertices[static_cast<std::size_t>(tri[1])] +
+                                          mesh.vertices[static_cast<std::size_t>(tri[2])]) /
+                                         3.0;
+        if ((centroid - params.chart.origin).norm() > params.chart.focus_radius) continue;
+        ++in_focus;
+        flipped += chartDistortion(mesh, model->chart.s, static_cast<int>(t)).flipped ? 1 : 0;
+      }
+      if (in_focus > 0 && static_cast<double>(flipped) > params.max_flipped_fraction_in_focus *
+                                                             static_cast<double>(in_focus)) {
+        result.error = "chart: " + std::to_string(flipped) + " of " + std::to_string(in_focus) +
+                       " triangles within focus_radius " +
+                       std::to_string(params.chart.focus_radius) +
+                       " m of the origin are flipped (max fraction " +
+                       std::to_string(params.max_flipped_fraction_in_focus) +
+                       "): the surface there folds over itself and cannot be charted; cut a "
+                       "smaller region (region_radius_m, region_max_angle_deg)";
+        return result;
+      }
     }
     model->build_timings.chart_ms = millisecondsSince(chart_start);
     const auto orientation_start = std::chrono::steady_clock::now();
@@ -243,6 +345,18 @@ SurfaceBuildResult buildSurfaceModel(geometry::TriangleMesh mesh,
       return result;
     }
     model->bvh = std::move(bvh);
+    for (const Eigen::Vector2i& sides : model->edge_triangles) {
+      if (sides[1] < 0) ++preparation.boundary_edges;
+    }
+    {
+      // Edges in three or more triangles: edge_triangles keeps two, so count the half-edges.
+      std::vector<int> uses(model->edge_triangles.size(), 0);
+      for (const Eigen::Vector3i& edges : model->triangle_edges) {
+        for (int k = 0; k < 3; ++k) ++uses[static_cast<std::size_t>(edges[k])];
+      }
+      for (const int u : uses) preparation.non_manifold_edges += u >= 3 ? 1 : 0;
+    }
+    model->preparation = preparation;
     model->build_timings.total_ms = millisecondsSince(build_start);
     model->mesh = std::move(mesh);
     result.model = std::move(model);

@@ -9,12 +9,22 @@
 //   - the chart: per-vertex (s1, s2) and unit chart directions (see surface_chart.hpp);
 //   - FCL's BVHModel<OBBRSS> over the triangles, which the RT query traverses itself.
 // buildSurfaceModel() validates and returns either the model or a message naming the bad field.
+// Before the build it prepares the mesh as the params ask (issue 14): welds vertices closer than
+// weld_tolerance_m (an unwelded soup becomes a surface), cuts the region to be scanned out of it
+// (scan_region.hpp: a closed or multi-sheet mesh becomes one open sheet facing the probe), and
+// Loop-subdivides it until its mean edge is at most smooth_max_edge_m (a coarse scan becomes a
+// smooth surface, loop_subdivision.hpp) or replaces it by the envelope a probe face rests on
+// (envelope_surface.hpp). `mesh` in the model is the prepared mesh, which the
+// exact query then runs on; `preparation` says what was done.
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "control/surface/envelope_surface.hpp"
 #include "control/surface/surface_chart.hpp"
 #include "geometry/triangle_mesh.hpp"
 
@@ -55,6 +65,17 @@ struct SurfaceModel {
   std::vector<int> triangle_leaf;  // leaf node holding each triangle
   int bvh_depth = 0;               // levels below the root (a lone root has depth 0)
   double mean_edge_length = 0.0;   // m
+  struct Preparation {
+    std::size_t input_triangles = 0;
+    std::size_t welded_vertices = 0;   // merged into another vertex
+    std::size_t welded_triangles = 0;  // dropped by the weld (collapsed or duplicate)
+    std::size_t region_dropped = 0;    // triangles outside the scan region
+    Eigen::Vector3d facing = Eigen::Vector3d::UnitZ();  // the region's facing direction
+    int subdivision_levels = 0;
+    bool envelope = false;               // the mesh is the region's envelope
+    std::size_t boundary_edges = 0;      // of the prepared mesh
+    std::size_t non_manifold_edges = 0;  // of the prepared mesh: edges in 3+ triangles
+  } preparation;
   // Where the build time went (ms), for the ingest budget.
   // Wall times, and the CPU time of the main and tree threads. The tree thread (FCL build plus
   // the tree index) starts right after validation and runs in parallel with the normals
@@ -71,6 +92,21 @@ struct SurfaceBuildParams {
   ChartParams chart{};
   // Gaussian sigma (m, along the surface) of the orientation normals; 0 keeps the mesh's own.
   double orientation_smoothing_m = 0.0;
+  // Preparation (see the header comment); the defaults leave the mesh as it is, except that a
+  // closed mesh is always refused by the chart.
+  double weld_tolerance_m = 0.0;  // 0: no weld
+  // The scan region around chart.origin: within region_radius_m, normals within
+  // region_max_angle_deg of region_facing (if given, else the mean normal at the origin).
+  double region_radius_m = std::numeric_limits<double>::infinity();
+  double region_max_angle_deg = 180.0;
+  std::optional<Eigen::Vector3d> region_facing;
+  double smooth_max_edge_m = 0.0;  // 0: no subdivision
+  // If set, the controller's surface is the envelope of the region a probe face rests on
+  // (envelope_surface.hpp: folds narrower than the face bridged, smooth), built after the cut.
+  std::optional<EnvelopeParams> envelope;
+  // The chart is refused when more than this fraction of the triangles within
+  // chart.focus_radius of the origin is flipped: what cannot be flattened cannot be scanned.
+  double max_flipped_fraction_in_focus = 0.01;
 };
 
 struct SurfaceBuildResult {

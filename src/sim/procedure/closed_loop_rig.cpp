@@ -19,6 +19,8 @@ const char* toString(Phantom phantom) {
       return "sphere";
     case Phantom::kDome:
       return "dome";
+    case Phantom::kMesh:
+      return "mesh";
   }
   return "?";
 }
@@ -46,8 +48,8 @@ board::Board rigBoard(const RigOptions& options) {
 // The phantom in its own frame, and the point where the scan starts: its top, or on the dome
 // the point near the top whose normal is closest to vertical (the probe starts aligned with it,
 // as after the approach of a real procedure).
-geometry::TriangleMesh phantomMesh(Phantom phantom, int dome_rings, Eigen::Vector3d& start) {
-  switch (phantom) {
+geometry::TriangleMesh phantomMesh(const RigOptions& options, Eigen::Vector3d& start) {
+  switch (options.phantom) {
     case Phantom::kPlane: {
       geometry::PlaneParams params;
       params.size_x = params.size_y = 0.16;
@@ -65,10 +67,24 @@ geometry::TriangleMesh phantomMesh(Phantom phantom, int dome_rings, Eigen::Vecto
     }
     case Phantom::kDome: {
       geometry::BrainDomeParams params;
-      params.rings = dome_rings;
+      params.rings = options.dome_rings;
       const geometry::BrainDome dome(params);
       start = dome.levelCrown();
       return dome.mesh();
+    }
+    case Phantom::kMesh: {
+      if (!options.phantom_mesh || options.phantom_mesh->vertices.empty()) {
+        throw std::invalid_argument("rig: phantom = mesh needs RigOptions::phantom_mesh");
+      }
+      if (options.phantom_start) {
+        start = *options.phantom_start;
+      } else {
+        start = options.phantom_mesh->vertices.front();
+        for (const Eigen::Vector3d& v : options.phantom_mesh->vertices) {
+          if (v.z() > start.z()) start = v;
+        }
+      }
+      return *options.phantom_mesh;
     }
   }
   throw std::logic_error("unknown phantom");
@@ -93,18 +109,26 @@ ClosedLoopRig::ClosedLoopRig(const RigOptions& options) : board_(rigBoard(option
 
   // Place the phantom so that its start point is start_height below the probe face.
   Eigen::Vector3d start = Eigen::Vector3d::Zero();
-  geometry::TriangleMesh mesh = phantomMesh(options.phantom, options.dome_rings, start);
+  geometry::TriangleMesh mesh = phantomMesh(options, start);
   const Eigen::Vector3d offset =
       tcp.translation() - Eigen::Vector3d(0, 0, options.start_height_m) - start;
   for (auto& v : mesh.vertices) v += offset;
-  // The tissue touches the exact mesh; only the controller's orientation field is smoothed.
-  surface::SurfaceBuildParams build = surface::buildParamsFromBoard(board_, offset + start);
-  const double smoothing = build.orientation_smoothing_m;
-  build.orientation_smoothing_m = 0.0;
-  const surface::SurfaceBuildResult truth = surface::buildSurfaceModel(mesh, build);
+  geometry::TriangleMesh controller_mesh = mesh;
+  if (options.phantom == Phantom::kMesh && options.controller_mesh) {
+    controller_mesh = *options.controller_mesh;
+    for (auto& v : controller_mesh.vertices) v += offset;
+  }
+  // The tissue touches the exact mesh (no smoothing of any kind); the controller's surface is
+  // prepared as ius-control prepares a published mesh (the board's scan section).
+  const surface::SurfaceBuildParams build = surface::buildParamsFromBoard(board_, offset + start);
+  surface::SurfaceBuildParams exact = build;
+  exact.orientation_smoothing_m = 0.0;
+  exact.smooth_max_edge_m = 0.0;
+  exact.envelope.reset();
+  const surface::SurfaceBuildResult truth = surface::buildSurfaceModel(std::move(mesh), exact);
   if (!truth.ok()) throw std::runtime_error("rig: surface build failed: " + truth.error);
-  build.orientation_smoothing_m = smoothing;
-  const surface::SurfaceBuildResult built = surface::buildSurfaceModel(std::move(mesh), build);
+  const surface::SurfaceBuildResult built =
+      surface::buildSurfaceModel(std::move(controller_mesh), build);
   if (!built.ok()) throw std::runtime_error("rig: surface build failed: " + built.error);
   surface_ = built.model;
   truth_surface_ = truth.model;
@@ -216,6 +240,29 @@ surface::SurfacePoint ClosedLoopRig::truthPoint(const Eigen::Vector3d& tcp) {
   surface::SurfacePoint point;
   surface::closestPoint(*surface_, truth_scratch_, tcp, point);
   return point;
+}
+
+surface::SurfacePoint ClosedLoopRig::tissuePoint(const Eigen::Vector3d& tcp) {
+  surface::SurfacePoint point;
+  surface::closestPoint(*truth_surface_, tissue_scratch_, tcp, point);
+  return point;
+}
+
+Eigen::Vector3d ClosedLoopRig::faceAveragedTissueNormal(const Eigen::Isometry3d& tcp) {
+  const board::TissueContact& face = board_.plant->tissue;
+  constexpr int kAlong = 9, kAcross = 3;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (int i = 0; i < kAlong; ++i) {
+    for (int j = 0; j < kAcross; ++j) {
+      const Eigen::Vector3d local((i + 0.5) / kAlong - 0.5, (j + 0.5) / kAcross - 0.5, 0.0);
+      const Eigen::Vector3d sample =
+          tcp * Eigen::Vector3d(local.x() * face.face_length_m, local.y() * face.face_width_m, 0);
+      surface::SurfacePoint point;
+      surface::closestPoint(*truth_surface_, tissue_scratch_, sample, point);
+      sum += truth_surface_->face_normals[static_cast<std::size_t>(point.triangle)];
+    }
+  }
+  return sum.normalized();
 }
 
 double ClosedLoopRig::tissueForceAt(const Eigen::Isometry3d& tcp, double d) {

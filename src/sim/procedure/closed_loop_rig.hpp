@@ -16,6 +16,7 @@
 // monitored normal force and the safety state (status).
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "board/board.hpp"
@@ -25,6 +26,7 @@
 #include "control/surface/closest_point.hpp"
 #include "control/surface/surface_model.hpp"
 #include "control/surface/surface_slot.hpp"
+#include "geometry/triangle_mesh.hpp"
 #include "sim/lockstep/lockstep_loop.hpp"
 #include "sim/plant/mesh_tissue.hpp"
 #include "sim/plant/plant.hpp"
@@ -32,7 +34,8 @@
 
 namespace ius::procedure {
 
-enum class Phantom { kPlane, kSphere, kDome };
+// kMesh: a phantom brought as a mesh (RigOptions::phantom_mesh, e.g. the real cortex cap).
+enum class Phantom { kPlane, kSphere, kDome, kMesh };
 const char* toString(Phantom phantom);
 
 struct RigOptions {
@@ -48,6 +51,13 @@ struct RigOptions {
   std::string board_dir;                            // empty: the source tree's boards/sim
   std::function<void(board::Board&)> adjust_board;  // e.g. a test isolating one safety watch
   bool bring_up = true;  // false: the core stays latched `restarted` until bringUp()
+  // Phantom::kMesh only: the tissue's mesh in its own frame (metres, outward normals) and the
+  // point of it the probe starts above (default: its highest vertex along +z). The controller
+  // gets the same mesh through the board's surface preparation (weld, region cut, smoothing),
+  // or `controller_mesh` if given (e.g. a coarser scan of the same tissue), in the same frame.
+  std::shared_ptr<const geometry::TriangleMesh> phantom_mesh;
+  std::optional<Eigen::Vector3d> phantom_start;
+  std::shared_ptr<const geometry::TriangleMesh> controller_mesh;
 };
 
 class ClosedLoopRig {
@@ -93,6 +103,13 @@ class ClosedLoopRig {
   // centre at distance d along the normal from the surface point under `tcp`: the tissue half
   // of the series spring.
   double tissueForceAt(const Eigen::Isometry3d& tcp, double d);
+  // The tissue's own surface (the exact phantom mesh, no smoothing), and its point under `tcp`.
+  const surface::SurfaceModel& truthSurface() const { return *truth_surface_; }
+  surface::SurfacePoint tissuePoint(const Eigen::Vector3d& tcp);
+  // The tissue's unit normal averaged over the probe face of `tcp`: the face (the board's
+  // Winkler face size) is sampled on a grid; each sample's closest tissue point contributes
+  // its face normal. The orientation a flat face can have on a folded surface.
+  Eigen::Vector3d faceAveragedTissueNormal(const Eigen::Isometry3d& tcp);
 
  private:
   void controlCycle(const sim::LoopSample& sample, sim::LoopCommand& command);
@@ -104,6 +121,7 @@ class ClosedLoopRig {
   surface::SurfaceSlot slot_;                                   // hands surface_ to the core
   surface::QueryScratch scratch_;
   surface::QueryScratch truth_scratch_;
+  surface::QueryScratch tissue_scratch_;
   std::unique_ptr<sim::MeshTissue> tissue_;
   std::unique_ptr<sim::Plant> plant_;
   std::unique_ptr<core::ControlCore> core_;
