@@ -2,7 +2,7 @@ description: "Contact driven deep enough that the true force passes a tightened 
 mode: lockstep
 limits: [limits.force.contact_warn_n, limits.force.contact_limit_n]
 tags: [smoke]
-board: {set: {limits.force.contact_warn_n: 0.8, limits.force.contact_limit_n: 1.2}}
+board: {set: {limits.force.contact_warn_n: 0.8, limits.force.contact_limit_n: 1.2, ultrasound.contact.force_max_n: 1.0}}
 duration_s: 8
 timeline:
   - {at: 0.3, command: reset, reply: "ok reset"}
