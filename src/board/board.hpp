@@ -356,12 +356,12 @@ struct UsConfidence {  // Karamalis et al. 2012 random-walk confidence, and the 
   double central_fraction = 0.5;  // the central region: this fraction of the lines
 };
 
-struct UsContact {  // image-guided contact (src/ultrasound/contact)
-  double confidence_threshold = 0.5;  // mean confidence over the central region to hold at
-  double step_m = 2.5e-4;             // d_d decrement per image
-  double frame_period_s = 0.05;       // one image (and one decision) per period
-  double max_depth_m = 0.006;         // d_d below the start point at which it gives up
-  double force_max_n = 2.0;           // gives up at this force (below the contact limit)
+struct UsContact {                      // image-guided contact (src/ultrasound/contact)
+  double confidence_threshold = 0.976;  // image measure to hold at (contact/contact_measure.hpp)
+  double step_m = 2.5e-4;               // d_d decrement per image
+  double frame_period_s = 0.05;         // one image (and one decision) per period
+  double max_depth_m = 0.006;           // deepest d_d: -max_depth_m (into the undeformed surface)
+  double force_max_n = 2.0;             // gives up at this force (below the contact limit)
 };
 
 struct UsGrabber {  // a real machine's video output through a V4L2 capture device

@@ -3,7 +3,7 @@
 #   ius_ultrasound_sim  the convolution B-mode simulator (bmode/)
 #   ius_us_confidence   Karamalis confidence maps and the scan-line measure (confidence/)
 #   ius_us_grabber      a real machine's video output through V4L2 (grabber/)
-#   ius_us_contact      image-guided contact in the lockstep rig (contact/)
+#   ius_us_contact      image-guided contact: the per-image step function (contact/)
 # The shared image type (us_frame.hpp) is header-only: ius_us_frame.
 add_library(ius_us_frame INTERFACE)
 target_include_directories(ius_us_frame INTERFACE ${PROJECT_SOURCE_DIR}/src)
@@ -14,7 +14,7 @@ ius_add_library(ius_us_phantom
   PUBLIC_LIBS ius_board ius_geometry)
 
 ius_add_library(ius_ultrasound_sim
-  SOURCES bmode/bmode_simulator.cpp
+  SOURCES bmode/bmode_simulator.cpp bmode/simulated_sweep.cpp
   PUBLIC_LIBS ius_us_phantom ius_us_frame)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/confidence/confidence_map.cpp)
@@ -29,8 +29,8 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/grabber/us_grabber.cpp)
 endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/contact/image_guided_contact.cpp)
   ius_add_library(ius_us_contact
-    SOURCES contact/image_guided_contact.cpp
-    PUBLIC_LIBS ius_ultrasound_sim ius_us_confidence ius_procedure)
+    SOURCES contact/image_guided_contact.cpp contact/contact_measure.cpp
+    PUBLIC_LIBS ius_board ius_us_confidence)
 endif()
 
 # The other parts of the module (tracked recording, 3D compounding) build with their own lists.

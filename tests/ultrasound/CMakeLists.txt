@@ -19,3 +19,9 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/compounding/CMakeLists.txt)
   add_subdirectory(compounding)
 endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/contact/CMakeLists.txt)
+  add_subdirectory(contact)
+endif()
+# The raster sweep over the dome scored against the phantom (tools/bench/ultrasound/accuracy_bench.cpp).
+ius_us_test(test_us_dome_sweep_accuracy SOURCES accuracy/test_dome_sweep_accuracy.cpp
+            LIBS ius_ultrasound_sim ius_us_compounding LABELS integration)

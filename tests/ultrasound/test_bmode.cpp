@@ -2,8 +2,9 @@
 // speckle fixed in the phantom (a probe moved by whole lines or samples sees the same pattern
 // shifted, another seed an unrelated one), coupling per line (no echo off the tissue, partial
 // images for partial contact), the shadow and bright top of a screw, the contrast of grapes and
-// olives, time-of-flight depth, determinism and no allocation per frame. It also writes one PNG
-// per phantom type into <build>/ultrasound_images (scan-converted to square 0.1 mm pixels).
+// olives, the posterior enhancement behind a grape, time-of-flight depth, determinism and no
+// allocation per frame. It also writes one PNG per phantom type into <build>/ultrasound_images
+// (scan-converted to square 0.1 mm pixels).
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -289,6 +290,67 @@ TEST_CASE("inclusions differ from gelatine by their echogenicity") {
     INFO(name << ": intensity ratio " << ratio << " expected about " << expected);
     CHECK(std::abs(10 * std::log10(ratio / expected)) < 2.5);
   }
+}
+
+TEST_CASE("behind a grape the tissue is brighter by the attenuation it spares") {
+  // A grape attenuates less than gelatine (0.1 against 0.2 dB/(cm MHz)) and reflects little
+  // (R ~ 0.04): the tissue behind it is brighter (posterior enhancement) by the round-trip
+  // attenuation difference along its chord, never darker. Lines through the grape's middle
+  // (chord > 12 mm) against coupled lines that miss every inclusion, 3-10 mm behind its far wall.
+  const Phantom phantom = Phantom::fromBoard(ustest::simBoard());
+  BmodeSimulator sim(quietBoard(), phantom);
+  int grape = 0;
+  while (phantom.inclusion(grape).name != "grape_1") ++grape;
+  const Eigen::Vector3d c = phantom.inclusionCentroid(grape);
+  const Eigen::Isometry3d pose = ustest::probeOnSurface(phantom, c.x(), c.y(), 0.0, 0.003);
+  UsImage image;
+  sim.render(pose, {}, image);
+  const double dz = ustest::simBoard().ultrasound->probe.depth_m / sim.samples();
+  const Eigen::Vector3d beam = pose.linear().col(2);
+  double behind = 0, beside = 0, chord_sum = 0;
+  int n_behind = 0, n_beside = 0, lines_behind = 0;
+  double far_wall = 0;
+  for (int i = 0; i < sim.lines(); ++i) {
+    const Eigen::Vector3d o = pose * Eigen::Vector3d(sim.lineX(i), 0, 0);
+    double t0 = 0, t1 = 0;
+    if (phantom.intersectInclusion(grape, o, beam, t0, t1) && t1 - t0 > 0.012) {
+      far_wall = std::max(far_wall, t1);
+      chord_sum += t1 - t0;
+      ++lines_behind;
+    }
+  }
+  REQUIRE(lines_behind >= 10);
+  const int r0 = static_cast<int>((far_wall + 0.003) / dz),
+            r1 = static_cast<int>((far_wall + 0.010) / dz);
+  REQUIRE(r1 < sim.samples());
+  for (int i = 0; i < sim.lines(); ++i) {
+    const Eigen::Vector3d o = pose * Eigen::Vector3d(sim.lineX(i), 0, 0);
+    double t0 = 0, t1 = 0;
+    const bool through = phantom.intersectInclusion(grape, o, beam, t0, t1) && t1 - t0 > 0.012;
+    bool misses = true;
+    for (int k = 0; k < phantom.inclusionCount(); ++k) {
+      double a = 0, b = 0;
+      misses &= !(phantom.intersectInclusion(k, o, beam, a, b) && b > 0.0);
+    }
+    for (int v = r0; v < r1; ++v) {
+      const float e = sim.envelope()[static_cast<std::size_t>(i) * sim.samples() + v];
+      if (through) {
+        behind += e * e;
+        ++n_behind;
+      } else if (misses) {
+        beside += e * e;
+        ++n_beside;
+      }
+    }
+  }
+  REQUIRE(n_beside > 1000);
+  const double gain_db = 10 * std::log10((behind / n_behind) / (beside / n_beside));
+  const double f0_mhz = ustest::simBoard().ultrasound->probe.centre_frequency_hz * 1e-6;
+  const double chord_cm = chord_sum / lines_behind * 100.0;
+  const double expected_db = 2.0 * (0.2 - 0.1) * f0_mhz * chord_cm;  // round trip
+  INFO("behind the grape " << gain_db << " dB, expected about " << expected_db << " dB");
+  CHECK(gain_db > 0.0);
+  CHECK(std::abs(gain_db - expected_db) < 1.5);
 }
 
 TEST_CASE("screen depth is the time of flight at 1540 m/s") {
