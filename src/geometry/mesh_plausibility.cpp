@@ -231,7 +231,12 @@ std::optional<std::string> checkPlausibility(const TriangleMesh& mesh,
            percent(limits.max_vertical_area_fraction) + ")";
   }
   if (f.up_alignment < limits.min_up_alignment) {
-    return prefix + (f.up_alignment < 0.0 ? "flipped normals" : "not facing up") +
+    // A mean normal that cancels out is a closed (or folded) surface, not a flipped one: its
+    // faces point every way.
+    const bool cancels = std::abs(f.up_alignment) < 0.05;
+    return prefix +
+           (cancels ? "no facing side (a closed or folded surface: cut the scan region out of it)"
+                    : (f.up_alignment < 0.0 ? "flipped normals" : "not facing up")) +
            ": mean face normal . up = " + number(f.up_alignment) +
            " (need >= " + number(limits.min_up_alignment) + ", up " +
            vector(limits.up.normalized()) + ")";

@@ -1,4 +1,4 @@
-description: "In contact a mesh (soup) is published: the ingest rejects it naming the check and the value, the surface in use stays, no safety event."
+description: "In contact a mesh (soup: every triangle with its own vertices) is published: the ingest welds it back into the surface (issue 14 item 3) and swaps it in, no safety event."
 mode: lockstep
 issue10: [10]
 duration_s: 3.5
@@ -10,7 +10,6 @@ timeline:
 expect:
   events: []
   final_safety: normal
-  mesh_swapped: 0
-  mesh_rejected: 1
-  mesh_error_contains: ["soup"]
+  mesh_swapped: 1
+  mesh_rejected: 0
   min_contact_force_n: 0.3
