@@ -9,6 +9,7 @@
 //   cortex_cap_torque_step_vs_plane largest one-cycle torque change over the plane's
 // and the same for the dome (dome_scan_*). The coarse cap (a 6 mm height-field resampling of the
 // real cap, as a coarse depth scan gives it) is run too: cortex_cap_coarse_*.
+#include <cmath>
 #include <cstdio>
 #include <memory>
 
@@ -70,10 +71,15 @@ IUS_BENCH(cortex_cap_closed_loop) {
   ius::bench::report("cortex_cap_alignment_rms_deg", real.raster.alignment_rms_deg, "deg");
   ius::bench::report("cortex_cap_torque_step_vs_plane", real.raster.max_torque_step_nm / plane_step,
                      "x");
-  ius::bench::report("cortex_cap_coarse_d_rms_mm", coarse.raster.d_error_rms_m * 1e3, "mm");
-  ius::bench::report("cortex_cap_coarse_alignment_rms_deg", coarse.raster.alignment_rms_deg, "deg");
+  // A run that stopped (a refused command or a safety stop) has no figures: NaN, not 0.
+  const bool coarse_ran = coarse.ok() && coarse.safety_events == 0;
+  const double nan = std::nan("");
+  ius::bench::report("cortex_cap_coarse_d_rms_mm",
+                     coarse_ran ? coarse.raster.d_error_rms_m * 1e3 : nan, "mm");
+  ius::bench::report("cortex_cap_coarse_alignment_rms_deg",
+                     coarse_ran ? coarse.raster.alignment_rms_deg : nan, "deg");
   ius::bench::report("cortex_cap_coarse_torque_step_vs_plane",
-                     coarse.raster.max_torque_step_nm / plane_step, "x");
+                     coarse_ran ? coarse.raster.max_torque_step_nm / plane_step : nan, "x");
   ius::bench::report("dome_scan_d_rms_mm", dome.raster.d_error_rms_m * 1e3, "mm");
   ius::bench::report("dome_scan_alignment_rms_deg", dome.raster.alignment_rms_deg, "deg");
   ius::bench::report("dome_scan_torque_step_vs_plane", dome.raster.max_torque_step_nm / plane_step,
