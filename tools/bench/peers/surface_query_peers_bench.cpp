@@ -109,12 +109,11 @@ void reportFigures(const std::string& mesh_prefix, const MethodFigures& f) {
   }
 }
 
-void benchOneMesh(const std::string& mesh_prefix, const ius::geometry::TriangleMesh& mesh,
+void benchOneMesh(const std::string& mesh_prefix, const ius::geometry::TriangleMesh& input,
                   const ius::surface::SurfaceBuildParams& build) {
-  std::fprintf(stderr, "# %smesh: %zu triangles\n", mesh_prefix.c_str(), mesh.triangles.size());
   const double heap_before = heapInUseBytes();
   const auto ingest_start = Clock::now();
-  auto result = ius::surface::buildSurfaceModel(mesh, build);
+  auto result = ius::surface::buildSurfaceModel(input, build);
   const double ingest_ms = nsBetween(ingest_start, Clock::now()) * 1e-6;
   if (!result.ok()) {
     std::fprintf(stderr, "# %ssurface build refused: %s\n", mesh_prefix.c_str(),
@@ -123,6 +122,10 @@ void benchOneMesh(const std::string& mesh_prefix, const ius::geometry::TriangleM
   }
   const auto model = result.model;
   const double ingest_mb = (heapInUseBytes() - heap_before) / 1e6;
+  // Every method works on the mesh the model holds (welded, cut to the scan region).
+  const ius::geometry::TriangleMesh& mesh = model->mesh;
+  std::fprintf(stderr, "# %smesh: %zu triangles in, %zu in the model\n", mesh_prefix.c_str(),
+               input.triangles.size(), mesh.triangles.size());
 
   auto build_start = Clock::now();
   ius::bench::peers::EmbreePointQuery embree(mesh);
@@ -267,7 +270,11 @@ IUS_BENCH(surface_query_vs_peers) {
   for (const auto& v : cortex.vertices) {
     if (v.z() > top.z()) top = v;
   }
+  // A closed surface: the scan region is the dorsal part facing up, 45 mm around the top.
   build.chart.origin = top;
   build.chart.focus_radius = 0.04;
+  build.region_radius_m = 0.045;
+  build.region_max_angle_deg = 80.0;
+  build.region_facing = Eigen::Vector3d::UnitZ();
   benchOneMesh("cortex_", cortex, build);
 }

@@ -3,8 +3,6 @@
 #include <omp.h>
 #include <tbb/global_control.h>
 
-#include <chrono>
-#include <cmath>
 #include <open3d/camera/PinholeCameraIntrinsic.h>
 #include <open3d/core/Tensor.h>
 #include <open3d/geometry/RGBDImage.h>
@@ -14,6 +12,8 @@
 #include <open3d/t/geometry/Image.h>
 #include <open3d/t/geometry/TriangleMesh.h>
 #include <open3d/t/geometry/VoxelBlockGrid.h>
+#include <chrono>
+#include <cmath>
 
 namespace ius::bench::peers {
 namespace {
@@ -58,8 +58,8 @@ Open3dTsdfResult runVoxelBlockGrid(const Open3dTsdfSetup& setup,
   const core::Device cpu("CPU:0");
   const float multiplier = static_cast<float>(setup.truncation_m / setup.voxel_m);
   open3d::t::geometry::VoxelBlockGrid grid({"tsdf", "weight"}, {core::Float32, core::Float32},
-                                           {{1}, {1}}, static_cast<float>(setup.voxel_m), 16,
-                                           50000, cpu);
+                                           {{1}, {1}}, static_cast<float>(setup.voxel_m), 16, 50000,
+                                           cpu);
   const core::Tensor intrinsic(
       std::vector<double>{setup.fx, 0, setup.cx, 0, setup.fy, setup.cy, 0, 0, 1}, {3, 3},
       core::Float64);

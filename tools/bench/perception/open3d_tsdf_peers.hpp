@@ -20,7 +20,7 @@ namespace ius::bench::peers {
 
 struct Open3dDepthFrame {
   std::shared_ptr<open3d::geometry::Image> depth;  // 1 channel, 2 bytes (uint16)
-  Eigen::Matrix4d extrinsic;                        // peer world -> camera
+  Eigen::Matrix4d extrinsic;                       // peer world -> camera
 };
 
 struct Open3dTsdfSetup {

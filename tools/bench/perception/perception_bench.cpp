@@ -49,8 +49,7 @@ Eigen::Isometry3d lookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& targ
 // (grown by nothing: the volumes are the ROI) blanked, and the extrinsic from the ROI's grid
 // frame (Open3D's world) to the camera.
 ius::bench::peers::Open3dDepthFrame depthInsideRoi(const RgbdFrame& frame,
-                                                   const CameraIntrinsics& k,
-                                                   const TsdfRoi& roi) {
+                                                   const CameraIntrinsics& k, const TsdfRoi& roi) {
   auto depth = std::make_shared<open3d::geometry::Image>();
   depth->Prepare(frame.depth.cols, frame.depth.rows, 1, 2);
   const Eigen::Isometry3d grid_T_camera = roi.base_T_grid.inverse() * frame.base_T_camera;
@@ -59,7 +58,8 @@ ius::bench::peers::Open3dDepthFrame depthInsideRoi(const RgbdFrame& frame,
     for (int u = 0; u < frame.depth.cols; ++u) {
       const std::uint16_t raw = frame.depth.at<std::uint16_t>(v, u);
       const Eigen::Vector3d in_grid = grid_T_camera * (k.ray(u, v) * raw * frame.depth_unit_m);
-      const bool inside = (in_grid.array() >= 0.0).all() && (in_grid.array() <= roi.size_m.array()).all();
+      const bool inside =
+          (in_grid.array() >= 0.0).all() && (in_grid.array() <= roi.size_m.array()).all();
       out[v * frame.depth.cols + u] = inside ? raw : 0;
     }
   }
@@ -254,8 +254,8 @@ IUS_BENCH(perception_localise_and_fuse) {
   for (const auto& f : frames) o3d_frames.push_back(depthInsideRoi(f, k, roi));
   using ius::bench::peers::Open3dIntegrator;
   double best_o3d_ms[2] = {1e300, 1e300};
-  for (const Open3dIntegrator integrator :
-       {Open3dIntegrator::kUniform, Open3dIntegrator::kScalable, Open3dIntegrator::kVoxelBlockGrid}) {
+  for (const Open3dIntegrator integrator : {Open3dIntegrator::kUniform, Open3dIntegrator::kScalable,
+                                            Open3dIntegrator::kVoxelBlockGrid}) {
     const std::string name = std::string("open3d_") + integratorName(integrator);
     for (int threads = 1; threads <= 2; ++threads) {
       const auto result = ius::bench::peers::runOpen3dTsdf(integrator, setup, o3d_frames, threads);
