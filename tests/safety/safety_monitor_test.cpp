@@ -444,3 +444,36 @@ TEST_CASE("a stuck encoder (position frozen while the joint reports motion) is a
   CHECK(rig.data.log.newest().index == 6);
   CHECK(cycles <= 2 * kFeedbackWindowCycles);
 }
+
+TEST_CASE("a watch dithering at its threshold after the latch never pushes the cause out") {
+  // ft_bias_jump_contact: a 5 N bias jump leaves the measured total force on its 5 N limit after
+  // the retreat, where the sensor's noise crosses it every few cycles.
+  Rig rig;
+  rig.input.force = Vector3(0, 0, 5.5);  // in contact: warn, contact limit and total at once
+  const std::int64_t latch_cycle = rig.input.cycle;
+  CHECK(rig.step().state == SafetyState::kRetreat);
+  for (int i = 0; i < 4 * static_cast<int>(EventLog::kCapacity); ++i) {
+    rig.input.force = Vector3(0, 0, i % 2 == 0 ? 4.99 : 5.01);
+    CHECK(rig.step().state == SafetyState::kRetreat);
+  }
+  CHECK(rig.data.log.dropped() == 0);
+  CHECK(rig.data.log.size() == 3);
+  for (Watch watch : {Watch::kContactForceWarn, Watch::kContactForce, Watch::kTotalForce}) {
+    CHECK(rig.logged(watch));
+  }
+  CHECK(rig.data.log[0].cycle == latch_cycle);
+  CHECK(rig.data.repeat_crossings == 2 * EventLog::kCapacity);
+
+  // An escalation while latched is still logged, and after a reset every crossing is again.
+  rig.input.operator_stop = true;
+  CHECK(rig.step().state == SafetyState::kStop1);
+  CHECK(rig.data.log.newest().watch == Watch::kOperatorStop);
+  rig.input.operator_stop = false;
+  rig.input.force.setZero();
+  rig.step();
+  safetyReset(rig.data, rig.input.cycle);
+  rig.input.force = Vector3(0, 0, 5.5);
+  CHECK(rig.step().state == SafetyState::kRetreat);
+  CHECK(rig.data.log.newest().cycle == rig.input.cycle - 1);
+  CHECK(rig.data.log.size() == 8);  // 3, operator stop, reset, and the 3 of the new latch
+}

@@ -50,7 +50,17 @@ class Evaluation {
     if (reaction == Reaction::kWarn) warning = true;
     if (reaction == Reaction::kClamp) clamp = true;
     if (!now_active_[slot(watch)] && !data_.active[slot(watch)]) {
-      data_.log.record({input_.cycle, watch, reaction, index, value, limit});
+      // Once latched, a watch logs its first crossing only (unless it escalates): one dithering
+      // at its threshold would otherwise fill the log and push out the causal events.
+      const bool repeat = data_.state != SafetyState::kNormal &&
+                          data_.logged_since_reset[slot(watch)] &&
+                          stateFor(reaction) <= data_.state;
+      if (repeat) {
+        ++data_.repeat_crossings;
+      } else {
+        data_.log.record({input_.cycle, watch, reaction, index, value, limit});
+        data_.logged_since_reset[slot(watch)] = true;
+      }
     }
     now_active_[slot(watch)] = true;
     const SafetyState target = stateFor(reaction);
@@ -181,6 +191,8 @@ void initSafetyData(const SafetyModel&, SafetyData& data) {
   data.state = SafetyState::kNormal;
   data.cause = Watch::kReset;
   data.active.fill(false);
+  data.logged_since_reset.fill(false);
+  data.repeat_crossings = 0;
   data.consecutive_overruns = 0;
   data.has_previous = false;
   data.started = false;
@@ -195,6 +207,7 @@ void safetyReset(SafetyData& data, std::int64_t cycle) {
   data.state = SafetyState::kNormal;
   data.cause = Watch::kReset;
   data.active.fill(false);
+  data.logged_since_reset.fill(false);
   data.consecutive_overruns = 0;
 }
 

@@ -107,6 +107,10 @@ struct SafetyData {
   SafetyState state = SafetyState::kNormal;
   Watch cause = Watch::kReset;             // the watch that latched the current state
   std::array<bool, kWatchCount> active{};  // for recording rising edges only
+  // Logged since the last reset: while latched, a watch's later crossings are only counted, so
+  // the log after a latch holds at most kWatchCount events and the cause is never pushed out.
+  std::array<bool, kWatchCount> logged_since_reset{};
+  std::size_t repeat_crossings = 0;  // crossings not logged for that reason
   int consecutive_overruns = 0;
   bool started = false;       // the first cycle has run
   double start_time_s = 0.0;  // its time: inputs never received are aged from here
@@ -120,6 +124,9 @@ struct SafetyData {
   bool has_previous = false;
   EventLog log;
 };
+
+static_assert(kWatchCount + 1 < EventLog::kCapacity,
+              "the events after a latch (one per watch, and the reset) must fit the log");
 
 void initSafetyData(const SafetyModel& model, SafetyData& data);
 
