@@ -197,7 +197,9 @@ TEST_CASE("plausibility: a closed surface", "[geometry][plausibility]") {
   checkRefused(ball, simLimits(), {"plausibility: closed: 0 boundary edges of", "watertight"});
   PlausibilityLimits allow = simLimits();
   allow.refuse_closed = false;  // then the orientation says what is wrong: a ball faces all ways
-  checkRefused(ball, allow, {"plausibility: not facing up: mean face normal . up = "});
+  checkRefused(
+      ball, allow,
+      {"plausibility: no facing side (a closed or folded surface", "mean face normal . up = "});
 }
 
 TEST_CASE("plausibility: unwelded triangle soup", "[geometry][plausibility]") {
