@@ -67,11 +67,12 @@ void requirePassesGate(const Mesh& mesh, const geometry::PlausibilityLimits& lim
   if (full_plausibility) REQUIRE_FALSE(implausible);
 }
 
-// The real cortex cap (shared/data), its top 4 cm above a table, under the scene's markers.
+// The real cortex cap (data/cortex, from ../shared/data), its top 4 cm above a table, under the
+// scene's markers.
 Mesh cortexOnTable() {
   geometry::TriangleMesh cap;
   const auto error =
-      geometry::readPly(std::string(IUS_SOURCE_DIR) + "/../shared/data/cortex_cap.ply", cap);
+      geometry::readPly(std::string(IUS_SOURCE_DIR) + "/data/cortex/cortex_cap.ply", cap);
   INFO((error ? *error : ""));
   REQUIRE_FALSE(error);
   Eigen::Vector3d top = cap.vertices[0];
