@@ -155,6 +155,26 @@ void Master::drain(std::int64_t now_ns) {
   }
 }
 
+// One expedited upload, step by step: sends the request, forwards an abort the client owes,
+// and retries a timed-out request up to sdo_retries times. kBusy until the transfer has ended
+// (kDone, kAborted, or kTimedOut after the last retry).
+SdoStatus Master::pollUpload(Node& node, std::uint16_t index, std::uint8_t sub, std::int64_t now) {
+  if (!node.sdo_sent) {
+    send(node.sdo.startUpload(index, sub, now));
+    node.sdo_sent = true;
+    return SdoStatus::kBusy;
+  }
+  const SdoStatus s = node.sdo.poll(now);
+  can::Frame abort_frame;
+  if (node.sdo.takePendingAbort(abort_frame)) send(abort_frame);
+  if (s == SdoStatus::kTimedOut && node.retries < config_.sdo_retries) {
+    ++node.retries;
+    node.sdo_sent = false;
+    return SdoStatus::kBusy;
+  }
+  return s;
+}
+
 bool Master::stepStartup(int i, std::int64_t now) {
   Node& node = nodes_[i];
   const std::uint8_t id = node.config.node_id;
@@ -232,20 +252,8 @@ bool Master::stepStartup(int i, std::int64_t now) {
       return true;
     }
     case Phase::kVerifyRated: {
-      if (!node.sdo_sent) {
-        send(node.sdo.startUpload(kRatedTorque, 0, now));
-        node.sdo_sent = true;
-        return true;
-      }
-      const SdoStatus s = node.sdo.poll(now);
-      can::Frame abort_frame;
-      if (node.sdo.takePendingAbort(abort_frame)) send(abort_frame);
+      const SdoStatus s = pollUpload(node, kRatedTorque, 0, now);
       if (s == SdoStatus::kBusy) return true;
-      if (s == SdoStatus::kTimedOut && node.retries < config_.sdo_retries) {
-        ++node.retries;
-        node.sdo_sent = false;
-        return true;
-      }
       if (s != SdoStatus::kDone) {
         fail(i, "SDO upload of rated torque 0x6076 failed with 0x%08X (%s)", node.sdo.abortCode(),
              abortCodeText(node.sdo.abortCode()));
@@ -296,20 +304,8 @@ bool Master::stepStartup(int i, std::int64_t now) {
 // drive the board names: configuring a wrong drive is the commissioning error to catch.
 bool Master::stepIdentity(int i, std::int64_t now) {
   Node& node = nodes_[i];
-  if (!node.sdo_sent) {
-    send(node.sdo.startUpload(kIdentity, node.identity_sub, now));
-    node.sdo_sent = true;
-    return true;
-  }
-  const SdoStatus s = node.sdo.poll(now);
-  can::Frame abort_frame;
-  if (node.sdo.takePendingAbort(abort_frame)) send(abort_frame);
+  const SdoStatus s = pollUpload(node, kIdentity, node.identity_sub, now);
   if (s == SdoStatus::kBusy) return true;
-  if (s == SdoStatus::kTimedOut && node.retries < config_.sdo_retries) {
-    ++node.retries;
-    node.sdo_sent = false;
-    return true;
-  }
   const bool vendor = node.identity_sub == kIdentityVendorId;
   if (s == SdoStatus::kTimedOut) {
     fail(i,

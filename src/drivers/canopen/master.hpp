@@ -199,6 +199,7 @@ class Master {
   void raise(MasterEvent event, int drive, std::uint32_t detail, std::int64_t now_ns);
   bool stepStartup(int drive, std::int64_t now_ns);
   bool stepIdentity(int drive, std::int64_t now_ns);
+  SdoStatus pollUpload(Node& node, std::uint16_t index, std::uint8_t sub, std::int64_t now_ns);
   void fail(int drive, const char* format, ...);
 
   can::Port& port_;
