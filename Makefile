@@ -47,7 +47,7 @@ test-asan: $(ASAN_DIR)/build.ninja
 # ThreadSanitizer pass over the threaded code only: IPC (seqlock, mesh channel), runtime (SPSC ring,
 # logger, cycle trigger, command parser), the command socket and mesh ingest (in-process and in
 # ius-control). Only those test folders are configured and only their targets built.
-TSAN_TESTS = test_ipc test_runtime test_command_socket test_mesh_distance test_mesh_ingest \
+TSAN_TESTS = test_ipc test_runtime test_command_socket test_mesh_distance test_mesh_ingest test_igtl_server \
              test_mesh_ingest_process
 $(TSAN_DIR)/build.ninja:
 	cmake -S . -B $(TSAN_DIR) $(CMAKE_GEN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DIUS_TSAN=ON -DIUS_BUILD_TOOLS=OFF \

@@ -34,6 +34,7 @@ foreach(dir bench demo)
   endif()
 endforeach()
 add_subdirectory(harness)
+add_subdirectory(report)  # ius-report (python3-matplotlib) and its test, Release pass only
 # ius-bench's main parses its arguments with ius::cli and finds its default board through
 # common/board_path.hpp.
 if(TARGET ius-bench)
