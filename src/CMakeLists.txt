@@ -10,6 +10,7 @@ set(IUS_MODULES
     control/safety
     control/runtime
     control/core
+    control/scan_plan
     drivers/can
     drivers/canopen
     drivers/ft

@@ -75,9 +75,22 @@ scan:                           # how a mesh becomes the scanning surface; rho_d
   region_max_angle_deg: 90        # ... facing up (a closed or multi-sheet mesh is cut to it)
   smooth_max_edge_m: 0.003        # Loop-subdivide a coarser mesh until its mean edge is below
   envelope_bridge_radius_m: 0     # > 0: scan the envelope a probe face rests on (real cortex: 0.006)
+  # The orientation field averaged over the probe face (orientation_field.hpp) is off (length 0):
+  # it lowers the dome's alignment error against the face-averaged truth from 2.3 to 1.1 deg, but
+  # its ingest takes 5-10 s on a perceived 80k-triangle mesh and its yaw is fixed at ingest;
+  # the Gaussian field (orientation_smoothing_m) is used.
+  orientation_face_length_m: 0
+  orientation_face_width_m: 0.012
+  orientation_face_length_direction: [1, 0, 0]
+  orientation_face_depth_m: 0.001
   tangent: {velocity: 0.01, acceleration: 0.05, jerk: 0.5}    # (s1, s2): m/s, m/s^2, m/s^3
   normal: {velocity: 0.005, acceleration: 0.02, jerk: 0.2}    # d
   rotation: {velocity: 0.5, acceleration: 1.0, jerk: 10.0}    # psi: rad/s, rad/s^2, rad/s^3
+  # The procedure's scan (ius run): the region on the chart (the chart origin is the mesh's top,
+  # s1 along base x), covered by lines along s2 (the probe's 38 mm array across them) at 10 mm/s:
+  # 66 x 90 mm over the phantom's inclusions, two lines 33 mm apart (10 % overlap).
+  pattern: {region: "rect:-0.033,-0.045,0.033,0.045", kind: coverage, overlap: 0.1, speed_m_s: 0.01,
+            approach_height_m: 0.004, retract_height_m: 0.02, press_m: 0.0015}
 
 buses:
   # Classic CiA 301 on every bus (PDOs of at most 8 bytes): per drive and 1 kHz cycle, RPDO1

@@ -10,7 +10,7 @@ ius_add_library(ius_startup_checks
 ius_add_library(ius_control_app
   SOURCES control/control_loop.cpp control/mesh_ingest.cpp
           control/can_robot_io.cpp control/shared_clock_trigger.cpp control/mesh_distance.cpp
-          control/surface_swap.cpp control/ft_tare_store.cpp
+          control/surface_swap.cpp control/ft_tare_store.cpp control/telemetry_writer.cpp
   PUBLIC_LIBS ius_control_core ius_runtime ius_ipc ius_board ius_geometry ius_controller ius_safety ius_surface
               ius_model ius_canopen ius_ft ius_can)
 add_executable(ius-control control/main.cpp)
@@ -26,3 +26,5 @@ endif()
 
 # A lab's own surface file onto the mesh channel (issue 14 item 5).
 add_subdirectory(mesh_load)
+# `ius run`: the procedure end to end (issue 13).
+add_subdirectory(run)

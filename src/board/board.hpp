@@ -271,10 +271,34 @@ struct Scan {
   double envelope_bridge_radius_m = 0.0;
   double envelope_spacing_m = 0.001;
   double envelope_smoothing_m = 0.0015;
+  // > 0 (both): the orientation field is the tissue's normal averaged over a probe face of
+  // orientation_face_length_m x orientation_face_width_m (its array axis along
+  // orientation_face_length_direction at the chart origin, base frame; the face
+  // orientation_face_depth_m into the surface), computed at ingest on the exact mesh
+  // (control/surface/orientation_field.hpp). 0 (the default): the Gaussian above alone.
+  double orientation_face_length_m = 0.0;
+  double orientation_face_width_m = 0.0;
+  Vector3 orientation_face_length_direction = Vector3::UnitX();
+  double orientation_face_depth_m = 0.001;
   // Setpoint generator limits per channel: (s1, s2) in m/s..., d in m/s..., psi in rad/s...
   MotionLimit tangent{0.01, 0.05, 0.5};
   MotionLimit normal{0.005, 0.02, 0.2};
   MotionLimit rotation{0.5, 1.0, 10.0};
+  // The procedure's scan (`ius run`): the region on the chart ("rect:S1MIN,S2MIN,S1MAX,S2MAX" or
+  // "poly:S1,S2;...", metres, parsed by scan_plan::parseChartRegion), the pattern over it, its
+  // speed, and the heights the probe approaches at and retracts to.
+  struct Pattern {
+    std::string region = "rect:-0.03,-0.04,0.03,0.04";
+    std::string kind = "coverage";  // coverage | raster
+    double overlap = 0.2;
+    double speed_m_s = 0.01;
+    double approach_height_m = 0.004;
+    double retract_height_m = 0.02;
+    // Past the depth image-guided contact chose, the scan presses this much deeper: the image
+    // threshold is met at first coupling, and the perceived surface is only good to a fraction
+    // of a millimetre, so without a margin the probe lifts off over the scan.
+    double press_m = 0.0015;
+  } pattern;
 };
 
 // Ultrasound (board_ultrasound.cpp, optional `ultrasound:` section): the probe, the image, the
@@ -299,13 +323,13 @@ struct UsDisplay {
   std::vector<double> tgc_db;      // gain at evenly spaced depths from 0 to depth_m (>= 2)
 };
 
-struct UsSimulation {  // the convolution simulator (src/ultrasound/bmode)
-  std::uint64_t seed = 1;              // scatterer field (fixed in the phantom) and noise
-  double psf_sigma_lateral_m = 1.5e-4;  // Gaussian PSF, 1 sigma, along the array
-  double psf_sigma_axial_m = 8.0e-5;    // along the beam (pulse envelope)
-  double psf_sigma_elevation_m = 5.0e-4;  // slice thickness
-  double noise_db = -60.0;              // electronic noise rms relative to gelatine speckle
-  double coupling_gap_m = 5.0e-4;       // an element couples within this gel film of the tissue
+struct UsSimulation {                       // the convolution simulator (src/ultrasound/bmode)
+  std::uint64_t seed = 1;                   // scatterer field (fixed in the phantom) and noise
+  double psf_sigma_lateral_m = 1.5e-4;      // Gaussian PSF, 1 sigma, along the array
+  double psf_sigma_axial_m = 8.0e-5;        // along the beam (pulse envelope)
+  double psf_sigma_elevation_m = 5.0e-4;    // slice thickness
+  double noise_db = -60.0;                  // electronic noise rms relative to gelatine speckle
+  double coupling_gap_m = 5.0e-4;           // an element couples within this gel film of the tissue
   double reverberation_spacing_m = 7.0e-4;  // lens reverberation bands below the face
 };
 
@@ -321,10 +345,10 @@ enum class UsShape { kEllipsoid, kCylinder };
 
 struct UsInclusion {
   std::string name;
-  std::string kind;   // olive, grape, blueberry, screw
-  int material = 0;   // index into UsPhantom::materials
+  std::string kind;  // olive, grape, blueberry, screw
+  int material = 0;  // index into UsPhantom::materials
   UsShape shape = UsShape::kEllipsoid;
-  Offset pose;        // centre and orientation in the phantom frame
+  Offset pose;                            // centre and orientation in the phantom frame
   Vector3 semi_axes_m = Vector3::Zero();  // ellipsoid, along its local axes
   double radius_m = 0.0, length_m = 0.0;  // cylinder, axis along its local z
 };
@@ -346,11 +370,11 @@ struct UsPhantom {
   std::vector<UsInclusion> inclusions;
 };
 
-struct UsConfidence {  // Karamalis et al. 2012 random-walk confidence, and the scan-line measure
-  double alpha = 2.0;    // Beer-Lambert attenuation over the normalised depth
-  double beta = 90.0;    // edge weight exp(-beta |dI|)
-  double gamma = 0.05;   // extra penalty on horizontal edges
-  int downsample = 2;    // the map is solved on rows / downsample (then upsampled)
+struct UsConfidence {   // Karamalis et al. 2012 random-walk confidence, and the scan-line measure
+  double alpha = 2.0;   // Beer-Lambert attenuation over the normalised depth
+  double beta = 90.0;   // edge weight exp(-beta |dI|)
+  double gamma = 0.05;  // extra penalty on horizontal edges
+  int downsample = 2;   // the map is solved on rows / downsample (then upsampled)
   double tolerance = 1.0e-4;  // relative residual of the sparse solve
   int max_iterations = 400;
   double central_fraction = 0.5;  // the central region: this fraction of the lines
@@ -383,7 +407,7 @@ struct Ultrasound {
   // The phantom file (absolute; empty: none), read and validated by loadUsPhantom: on demand,
   // so board copies without it (tests' variants) still load.
   std::filesystem::path phantom_file;
-  std::optional<UsGrabber> grabber;        // source v4l2
+  std::optional<UsGrabber> grabber;  // source v4l2
 };
 
 struct Board {

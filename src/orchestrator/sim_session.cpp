@@ -1,7 +1,9 @@
 #include "orchestrator/sim_session.hpp"
 
+#include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -87,6 +89,10 @@ SimSession::SimSession(SimSessionOptions options)
                                     bus_prefix_,
                                     "--mesh-shm",
                                     mesh_shm_};
+  // Always gated at the start: the clock stands at 0 s until ius-control has the mesh (an
+  // ungated session releases the gate then), so no session reaches its first command before the
+  // surface is in, however fast the pair runs.
+  sim_args.push_back("--gate");
   sim_args.insert(sim_args.end(), options_.sim_args.begin(), options_.sim_args.end());
   sim_ = ChildProcess::spawn(sim_args, scratch_.path("sim.out"), scratch_.path("sim.err"));
   // ius-sim owns the clock and the buses: ius-control may attach only once they exist.
@@ -98,7 +104,30 @@ SimSession::SimSession(SimSessionOptions options)
   }
   clock_ = std::make_unique<can::SharedClock>(clock_name_);
   startControl();
-  if (options_.keepalive_s > 0) {
+  {
+    gate_ = std::make_unique<SimGate>(clock_name_, options_.wait_timeout_s);
+    if (options_.gated) gate_->setHeartbeat(socket_path_, options_.gate_heartbeat_s);
+    // Paused at 0 s until ius-control has swapped ius-sim's phantom mesh in: the surface then
+    // reaches the RT loop at the same cycle in every run.
+    const bool mesh_published = std::find(options_.sim_args.begin(), options_.sim_args.end(),
+                                          "--no-mesh") == options_.sim_args.end();
+    if (mesh_published &&
+        !waitFor(
+            [&] {
+              const std::string status = sendCommandLine(socket_path_, "status", 1.0);
+              const std::size_t at = status.find(" meshes=");
+              return at != std::string::npos && std::stoull(status.substr(at + 8)) > 0;
+            },
+            [&] { checkRunning("before its first mesh was in"); }, options_.wait_timeout_s)) {
+      throw OrchestratorError(label(control_) + " did not swap in ius-sim's mesh within " +
+                              std::to_string(options_.wait_timeout_s) + " s of wall time");
+    }
+    if (!options_.gated) {
+      gate_->release();
+      gate_.reset();
+    }
+  }
+  if (options_.keepalive_s > 0 && !options_.gated) {
     keepalive_ = std::thread([this] {
       while (!keepalive_stop_.load()) {
         try {
@@ -134,6 +163,15 @@ void SimSession::startControl() {
                                         "--tare-file",
                                         scratch_.path("ft-tare.txt")};
   if (!options_.control_realtime) control_args.push_back("--no-rt");
+  // The clock stands still at the gate: ius-control must not take that for a lost simulator
+  // (gated: for as long as the orchestrator holds it; ungated: while the mesh goes in).
+  control_args.push_back("--sim-lost-after");
+  control_args.push_back(std::to_string(options_.gated ? options_.gate_lost_after_s : 10.0));
+  if (options_.gated) {
+    // A command's answer comes as fast as the gate runs the clock, not the wall clock.
+    control_args.push_back("--ack-timeout");
+    control_args.push_back(std::to_string(options_.wait_timeout_s));
+  }
   control_args.insert(control_args.end(), options_.control_args.begin(),
                       options_.control_args.end());
   const std::string suffix = run == "0" ? "" : "." + run;
@@ -188,6 +226,11 @@ double SimSession::simTime() const {
 }
 
 void SimSession::waitUntilSimTime(double t_s) {
+  if (gate_) {
+    checkRunning("before simulated time " + std::to_string(t_s) + " s");
+    gate_->runTo(t_s);
+    return;
+  }
   const std::string context = "before simulated time " + std::to_string(t_s) + " s";
   if (!waitFor([&] { return simTime() >= t_s; }, [&] { checkRunning(context); },
                options_.wait_timeout_s)) {
@@ -207,6 +250,7 @@ std::optional<ipc::RobotStateSample> SimSession::robotState() const {
 }
 
 SessionOutcome SimSession::finish(double timeout_s) {
+  if (gate_) return finishGated(timeout_s);
   SessionOutcome outcome;
   // The supervisor ends the run as an operator would: ius-control's category-1 stop (SIGTERM)
   // against the live plant, then the simulator runs out its duration.
@@ -222,6 +266,45 @@ SessionOutcome SimSession::finish(double timeout_s) {
   const auto sim_exit = sim_.wait(timeout_s);
   if (!sim_exit) sim_.kill();
   outcome.sim_exit = sim_exit.value_or(-1);
+  outcome.wall_s = wallNowS() - start_wall_s_;
+  outcome.sim = Figures::parse(slurp(scratch_.path("sim.out")), "ius-sim stdout");
+  outcome.control_stdout = slurp(scratch_.path("control.out"));
+  outcome.control = Figures::parse(outcome.control_stdout, "ius-control stdout");
+  outcome.sim_stderr = slurp(scratch_.path("sim.err"));
+  outcome.control_stderr = slurp(scratch_.path("control.err"));
+  return outcome;
+}
+
+SessionOutcome SimSession::finishGated(double timeout_s) {
+  SessionOutcome outcome;
+  // The same end at the same simulated time in every run: the operator's stop through the gate,
+  // run until the torque is off, SIGTERM while paused (the RT loop then ends without another
+  // cycle), and only then the clock is let go for ius-control's NMT shutdown.
+  if (control_.running()) {
+    try {
+      const double end_s = options_.duration_s - options_.stop_before_end_s;
+      if (gate_->simTime() < end_s) gate_->runTo(end_s);
+      gate_->command(socket_path_, "stop", options_.control_period_s);
+      const double stop_deadline_s = gate_->simTime() + 5.0;
+      while (gate_->simTime() < stop_deadline_s &&
+             sendCommandLine(socket_path_, "status", 2.0).find(" torque=off") ==
+                 std::string::npos) {
+        gate_->runFor(0.01);
+      }
+      ::kill(control_.pid(), SIGTERM);
+      waitFor(
+          [&] {
+            return slurp(scratch_.path("control.err")).find("RT loop ended") != std::string::npos;
+          },
+          [] {}, std::min(timeout_s, 30.0));
+    } catch (const OrchestratorError&) {
+      // A process ended early or the clock stuck: collect what there is.
+    }
+  }
+  gate_->release();
+  outcome.control_exit = control_.stop(30.0);
+  // Without its controller ius-sim would wait for it, then run on alone: end it now.
+  outcome.sim_exit = sim_.stop(std::min(timeout_s, 30.0));
   outcome.wall_s = wallNowS() - start_wall_s_;
   outcome.sim = Figures::parse(slurp(scratch_.path("sim.out")), "ius-sim stdout");
   outcome.control_stdout = slurp(scratch_.path("control.out"));

@@ -5,6 +5,14 @@
 // state channels, command socket) is unique to the session, so sessions can run side by side.
 // The constructor returns once both are ready; destruction kills what still runs and removes
 // the session's temporary directory and shared memory.
+//
+// Gated (SimSessionOptions::gated): ius-sim runs with --gate and the session holds its clock
+// through gate() (orchestrator/sim_gate.hpp): the clock stands at 0 s until the orchestrator
+// runs it, and commands sent with gate()->command() take effect at a known simulated time, so a
+// run is bit-identical. The constructor returns paused at 0 s with ius-control's first mesh (if
+// ius-sim publishes one) already swapped in; the keepalive thread is off (the gate's heartbeat,
+// a `status` while paused every gate_heartbeat_s of simulated time, replaces it);
+// waitUntilSimTime() runs the gate; finish() stops the controller through the gate.
 #include <atomic>
 #include <memory>
 #include <optional>
@@ -16,6 +24,7 @@
 #include "orchestrator/figures.hpp"
 #include "orchestrator/process.hpp"
 #include "orchestrator/scratch_space.hpp"
+#include "orchestrator/sim_gate.hpp"
 
 namespace ius::can {
 class SharedClock;
@@ -40,6 +49,12 @@ struct SimSessionOptions {
   // finish() stops ius-control (SIGTERM: its category-1 stop) this much simulated time before
   // ius-sim's end, so the stop runs against a live plant.
   double stop_before_end_s = 0.6;
+  // Hold ius-sim's clock (ius-sim --gate, see above).
+  bool gated = false;
+  double control_period_s = 0.001;  // the board's control period (gated commands step by it)
+  double gate_heartbeat_s = 0.1;    // simulated s between the gate's `status` heartbeats
+  // ius-control's --sim-lost-after when gated: the clock may stand at the gate this long.
+  double gate_lost_after_s = 3600.0;
 };
 
 struct SessionOutcome {
@@ -61,10 +76,13 @@ class SimSession {
   SimSession(const SimSession&) = delete;
   SimSession& operator=(const SimSession&) = delete;
 
+  // Gated sessions: the hold on the clock; nullptr when not gated.
+  SimGate* gate() { return gate_.get(); }
+
   // Simulated seconds since ius-sim's start.
   double simTime() const;
-  // Returns once simTime() >= t_s. Throws if a process ends first or it takes longer than
-  // wait_timeout_s of wall time.
+  // Returns once simTime() >= t_s (gated: runs the gate to t_s). Throws if a process ends first or
+  // it takes longer than wait_timeout_s of wall time.
   void waitUntilSimTime(double t_s);
   // One line to ius-control's command socket; its reply line.
   std::string sendCommand(const std::string& line) const;
@@ -85,12 +103,15 @@ class SimSession {
 
   const std::string& clockName() const { return clock_name_; }
   const std::string& socketPath() const { return socket_path_; }
+  const std::string& stateShm() const { return state_shm_; }
+  const std::string& meshShm() const { return mesh_shm_; }
   const std::string& dir() const { return scratch_.dir(); }
 
  private:
   // Throws naming the binary, its exit code and its stderr if either process has ended.
   void checkRunning(const std::string& context);
   void startControl();
+  SessionOutcome finishGated(double timeout_s);
 
   ScratchSpace scratch_;  // first member: removed last, after the processes are gone
   SimSessionOptions options_;
@@ -100,6 +121,7 @@ class SimSession {
   ChildProcess sim_;
   ChildProcess control_;
   int control_starts_ = 0;
+  std::unique_ptr<SimGate> gate_;
   std::atomic<bool> keepalive_stop_{false};
   std::thread keepalive_;
 };

@@ -27,5 +27,8 @@ ius_add_library(ius_perception_pipeline
   SOURCES pipeline/sim_scan.cpp
   PUBLIC_LIBS ius_perception_views ius_board)
 
+# The procedure on a live arm through ius-control (ius-perception --control-socket).
+add_subdirectory(live)
+
 # The process mains (thin wrappers over the libraries).
 add_subdirectory(app)

@@ -14,7 +14,7 @@ ius_add_library(ius_us_phantom
   PUBLIC_LIBS ius_board ius_geometry)
 
 ius_add_library(ius_ultrasound_sim
-  SOURCES bmode/bmode_simulator.cpp bmode/simulated_sweep.cpp
+  SOURCES bmode/bmode_simulator.cpp bmode/coupled_crop.cpp bmode/simulated_sweep.cpp
   PUBLIC_LIBS ius_us_phantom ius_us_frame)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/confidence/confidence_map.cpp)

@@ -1,4 +1,5 @@
 ius_add_test(test_mesh_distance SOURCES test_mesh_distance.cpp LIBS ius_control_app ius_surface ius_geometry)
+ius_add_test(test_telemetry_writer SOURCES test_telemetry_writer.cpp LIBS ius_control_app)
 ius_add_test(test_mesh_ingest SOURCES test_mesh_ingest.cpp test_surface_swap.cpp
              LIBS ius_control_app ius_surface ius_geometry ius_ipc ius_board)
 if(TARGET ius_bus_sim)  # the dome exactly as ius-sim builds it
@@ -17,3 +18,8 @@ if(TARGET ius-control)
   target_compile_definitions(test_mesh_ingest_process PRIVATE IUS_CONTROL_BIN="$<TARGET_FILE:ius-control>")
   add_dependencies(test_mesh_ingest_process ius-control)
 endif()
+
+# Issue 13 item 5: the lockstep trigger's futex wait on a syscall-guarded thread (its own
+# executable: the guarded thread is parked until the exit).
+ius_add_test(test_shared_clock_trigger_futex SOURCES test_shared_clock_trigger_futex.cpp
+             LIBS ius_control_app ius_can ius_syscall_guard)

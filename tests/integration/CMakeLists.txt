@@ -62,3 +62,19 @@ if(TARGET ius-sim AND TARGET ius-control)
                                                             IUS_CONTROL_BIN="$<TARGET_FILE:ius-control>")
   add_dependencies(test_candump_processes ius-sim ius-control)
 endif()
+
+# Issue 13 item 2: `path` appends in-contact segments in the closed loop.
+ius_add_test(test_path_command
+  SOURCES test_path_command.cpp
+  LIBS ius_procedure ius_scan_plan ius_runtime)
+
+if(TARGET ius-sim AND TARGET ius-control)
+  # Issue 13 item 5: ius-sim --gate and the orchestrator's SimGate (deterministic commands).
+  ius_add_test(test_sim_gate
+    SOURCES test_sim_gate.cpp
+    LIBS ius_orchestrator ius_can
+    LABELS integration multiprocess)
+  target_compile_definitions(test_sim_gate PRIVATE IUS_SIM_BIN="$<TARGET_FILE:ius-sim>"
+                                                   IUS_CONTROL_BIN="$<TARGET_FILE:ius-control>")
+  add_dependencies(test_sim_gate ius-sim ius-control)
+endif()

@@ -3,7 +3,8 @@
 // the simulator's shared clock runs on its own thread, as in the process; this test's thread
 // plays ius-sim (plant, CiA 402 drive and F/T emulators) and the operator. Over a scan with
 // contact, a mesh swap and a safety stop it asserts:
-//   - no heap allocation on the RT thread (every thread's allocations are counted and printed);
+//   - no heap allocation on the RT thread (every thread's allocations are counted and printed),
+//     with the telemetry (every cycle's row and the safety events) going to its writer thread;
 //   - no system call on the RT thread beyond sleeping on its clock (a seccomp filter on that
 //     thread traps any other). Over virtual buses the CAN I/O is shared memory; on SocketCAN its
 //     non-blocking read/write would join the allow-list.
@@ -16,11 +17,15 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <thread>
 
 #include "apps/control/can_robot_io.hpp"
 #include "apps/control/control_loop.hpp"
 #include "apps/control/shared_clock_trigger.hpp"
+#include "apps/control/telemetry_writer.hpp"
 #include "control/model/model_builder.hpp"
 #include "control/runtime/command_result.hpp"
 #include "control/surface/board_build_params.hpp"
@@ -117,6 +122,10 @@ TEST_CASE("RT cycle: contact, a mesh swap and a stop with no allocation and no s
   links.stop = &stop;
   links.client_activity = &activity;
   apps::ControlLoop loop(board, trigger, links, stats, logger, &state_writer, &io, &control_core);
+  const std::string telemetry_dir = "/tmp/" + prefix + "telemetry";
+  apps::TelemetryWriter telemetry(telemetry_dir);
+  telemetry.start();
+  loop.attachTelemetry(&telemetry, 1);
 
   testing::AllocationCensus census;
   std::atomic<long> rt_tid{0};
@@ -126,7 +135,9 @@ TEST_CASE("RT cycle: contact, a mesh swap and a stop with no allocation and no s
   std::thread rt([&] {
     rt_tid.store(static_cast<long>(::syscall(SYS_gettid)));
     guarded.store(testing::SyscallGuard::install(
-        {SYS_clock_nanosleep, SYS_nanosleep, SYS_clock_gettime, SYS_gettimeofday}));
+        // Beyond sleeping on its clock: nanosleep, or the lockstep trigger's futex wait on the
+        // shared clock.
+        {SYS_clock_nanosleep, SYS_nanosleep, SYS_clock_gettime, SYS_gettimeofday, SYS_futex}));
     // The filter's set-up allocated; the loop is what is counted.
     rt_before_loop.store(census.allocationsOf(rt_tid.load()));
     loop.run();
@@ -174,6 +185,7 @@ TEST_CASE("RT cycle: contact, a mesh swap and a stop with no allocation and no s
   }
   REQUIRE(loop_done.load());
   logger.stop();
+  const apps::TelemetryTotals telemetry_totals = telemetry.stop();
 
   REQUIRE(guarded.load());
   std::printf("RT cycle proof: %llu cycles; allocations by thread:",
@@ -196,6 +208,18 @@ TEST_CASE("RT cycle: contact, a mesh swap and a stop with no allocation and no s
   CHECK(control_core.safetyData().cause == safety::Watch::kOperatorStop);
   CHECK_FALSE(loop.status().torque_on.load());
   CHECK(loop.status().cycle.load() > 4000);
+  // Every cycle's row was written or counted as dropped; the events are the reset and the stop.
+  CHECK(telemetry_totals.rows_written + telemetry_totals.rows_dropped ==
+        loop.status().cycle.load() + 1);
+  CHECK(telemetry_totals.rows_written > 1000);
+  CHECK(telemetry_totals.events_written + telemetry_totals.events_dropped >= 2);
+  std::stringstream events;
+  events << std::ifstream(telemetry_dir + "/safety_events.csv").rdbuf();
+  CHECK(events.str().rfind(std::string(apps::kSafetyEventsHeader) + "\n", 0) == 0);
+  CHECK(events.str().find(",operator_stop,") != std::string::npos);
+  std::printf("RT cycle proof: telemetry rows %llu written, %llu dropped\n",
+              static_cast<unsigned long long>(telemetry_totals.rows_written),
+              static_cast<unsigned long long>(telemetry_totals.rows_dropped));
   // The proof.
   CHECK(rt_in_loop.load() == 0);
   CHECK(testing::SyscallGuard::trapped() == 0);
@@ -204,6 +228,7 @@ TEST_CASE("RT cycle: contact, a mesh swap and a stop with no allocation and no s
     can::VirtualBusPort::unlink(sim::virtualBusName(bus, prefix));
   }
   ::unlink(log_path.c_str());
+  std::filesystem::remove_all(telemetry_dir);
 }
 
 // The two instruments can fail: each sees what it is there to see.

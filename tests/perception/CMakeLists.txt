@@ -9,3 +9,6 @@ ius_add_test(test_perception_markers SOURCES test_markers.cpp LIBS ius_perceptio
 ius_add_test(test_perception_sparse_fusion SOURCES test_sparse_fusion.cpp LIBS ius_perception)
 ius_add_test(test_perception_pipeline_default SOURCES test_pipeline_default.cpp
              LIBS ius_perception_pipeline LABELS integration)
+
+# The live scan through ius-control (pose lookup, move timing, the process test).
+add_subdirectory(live)

@@ -3,6 +3,7 @@
 
 #include "board/board.hpp"
 #include "control/runtime/command_parser.hpp"
+#include "control/runtime/command_result.hpp"
 
 using ius::runtime::CommandType;
 using ius::runtime::parseCommand;
@@ -88,4 +89,64 @@ TEST_CASE("command parser: unknown and empty lines", "[runtime][command]") {
              Catch::StartsWith("unknown command 'fly' (expected one of: hold,"));
   CHECK_THAT(errorOf("   "), Catch::StartsWith("empty command"));
   CHECK_THAT(errorOf("HOLD"), Catch::StartsWith("unknown command 'HOLD'"));
+}
+
+TEST_CASE("command parser: path with up to 24 points", "[runtime][command]") {
+  auto parse = parseCommand("path 0.01 0.001 -0.002 0.02 -0.002\t0.02 0.01", simLimits());
+  REQUIRE(parse.command.has_value());
+  const auto& path = parse.command->path;
+  CHECK(parse.command->type == CommandType::kPath);
+  CHECK(std::string(ius::runtime::toString(CommandType::kPath)) == "path");
+  CHECK(path.speed_m_s == 0.01);
+  REQUIRE(path.count == 3);
+  CHECK(path.s1_m[0] == 0.001);
+  CHECK(path.s2_m[0] == -0.002);
+  CHECK(path.s1_m[2] == 0.02);
+  CHECK(path.s2_m[2] == 0.01);
+
+  // 24 points at the widest text the planner writes still fit the 512-byte line.
+  std::string line = "path 0.050000";
+  for (int i = 0; i < 24; ++i) line += " -0.299999 -0.299999";
+  CHECK(line.size() < 512);
+  parse = parseCommand(line, simLimits());
+  REQUIRE(parse.command.has_value());
+  CHECK(parse.command->path.count == 24);
+  CHECK(parse.command->path.s2_m[23] == -0.299999);
+  CHECK(errorOf(line + " 0 0") ==
+        "path: points = 25 exceeds 24 per line: send the rest in another path");
+
+  CHECK(errorOf("path 0.01") ==
+        "path: expected speed in m/s then 1 to 24 points s1 s2 in m, "
+        "got 1 argument");
+  CHECK(errorOf("path 0.01 0.02") ==
+        "path: expected speed in m/s then 1 to 24 points s1 s2 in m, "
+        "got 2 arguments");
+  CHECK(errorOf("path 0.01 0 0 0.01") ==
+        "path: expected speed in m/s then 1 to 24 points s1 s2 in m, got 4 arguments");
+  // The sim board's probe speed limit is 0.05 m/s.
+  CHECK(errorOf("path 0.06 0 0") == "path: speed = 0.06 is outside [0, 0.05] m/s");
+  CHECK(errorOf("path 0 0 0") == "path: speed = 0 must be > 0 m/s");
+  CHECK(errorOf("path 0.01 0 0 0.31 0") == "path: s1[2] = 0.31 is outside [-0.3, 0.3] m");
+  CHECK(errorOf("path 0.01 0 0 0.1 -0.4") == "path: s2[2] = -0.4 is outside [-0.3, 0.3] m");
+  CHECK(errorOf("path 0.01 0 x") == "path: s2[1] = 'x' is not a number");
+  CHECK(errorOf("path 0.01 inf 0") == "path: s1[1] = inf is not finite");
+}
+
+TEST_CASE("command result: path refusals name the field and the value", "[runtime][command]") {
+  ius::runtime::CommandResult result;
+  result.type = CommandType::kPath;
+  result.sequence = 7;
+  CHECK(ius::runtime::describeCommandResult(result) == "ok path 7");
+  result.refusal = ius::runtime::Refusal::kWaypointsFull;
+  result.value = 24;
+  result.index = 10;
+  result.limit = 128;
+  CHECK(ius::runtime::describeCommandResult(result) ==
+        "error path: points = 24 do not fit: 10 of 128 waypoints free");
+  result.refusal = ius::runtime::Refusal::kNotInContactMode;
+  CHECK(ius::runtime::describeCommandResult(result) ==
+        "error path: mode = not in contact: send contact before path");
+  result.type = CommandType::kRaster;
+  CHECK(ius::runtime::describeCommandResult(result) ==
+        "error raster: mode = not in contact: send contact before raster");
 }

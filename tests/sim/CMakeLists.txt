@@ -19,3 +19,9 @@ ius_add_test(test_cortex_closed_loop
   LABELS integration)
 target_compile_definitions(test_cortex_closed_loop PRIVATE
                            IUS_CORTEX_DATA_DIR="${CMAKE_SOURCE_DIR}/data/cortex")
+
+# Issue 13 item 5 (ius-sim's speed): MeshTissue's per-sample warm start changes no contact.
+ius_add_test(test_mesh_tissue_warm_start
+  SOURCES test_mesh_tissue_warm_start.cpp
+  LIBS ius_bus_sim ius_plant ius_board
+  LABELS sim)

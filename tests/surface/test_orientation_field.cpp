@@ -128,3 +128,103 @@ TEST_CASE("orientation field: on the dome it turns slower over the folds, d is u
     CHECK((a.s - b.s).norm() == 0.0);
   }
 }
+
+// The face-averaged field (faceAveragedOrientationNormals): the tissue normal averaged over a
+// 40 x 12 mm probe face, as the closed-loop figures measure alignment.
+namespace {
+
+std::shared_ptr<const surface::SurfaceModel> buildFace(const geometry::TriangleMesh& mesh,
+                                                       const Vector3d& origin,
+                                                       const Vector3d& length_direction,
+                                                       const Vector3d& s1 = Vector3d::UnitX()) {
+  surface::SurfaceBuildParams params;
+  params.chart.origin = origin;
+  params.chart.s1_direction = s1;
+  params.chart.focus_radius = 0.04;
+  params.orientation_smoothing_m = 0.006;
+  params.orientation_face = surface::FaceFootprint{0.040, 0.012, length_direction, 0.0};
+  const auto result = surface::buildSurfaceModel(mesh, params);
+  INFO(result.error);
+  REQUIRE(result.ok());
+  return result.model;
+}
+
+// z = amplitude sin(2 pi x / wavelength) over a square: ridges along y.
+geometry::TriangleMesh corrugation(double wavelength, double amplitude) {
+  geometry::PlaneParams plane;
+  plane.size_x = plane.size_y = 0.10;
+  plane.divisions_x = plane.divisions_y = 80;
+  geometry::TriangleMesh mesh = geometry::makePlane(plane);
+  for (Vector3d& v : mesh.vertices) v.z() = amplitude * std::sin(2.0 * M_PI * v.x() / wavelength);
+  return mesh;
+}
+
+}  // namespace
+
+TEST_CASE("face field: on a sphere it stays radial, a bad face is refused", "[surface][face]") {
+  const auto mesh = geometry::makeSphereCap({0.08, 0.9, 48});
+  const auto model = buildFace(mesh, Vector3d(0, 0, 0.08), Vector3d(1, -1, 0));
+  double worst = 0.0;
+  for (std::size_t i = 0; i < model->mesh.vertices.size(); ++i) {
+    const Vector3d radial = model->mesh.vertices[i].normalized();
+    if (std::acos(radial.z()) < 0.45)
+      worst = std::max(worst, angle(model->orientation_normals[i], radial));
+  }
+  INFO("largest deviation from radial: " << worst * 180.0 / M_PI << " deg");
+  // A flat face on a sphere: radial by symmetry, up to the 48-ring facets under the samples.
+  CHECK(worst * 180.0 / M_PI < 1.0);
+  surface::SurfaceBuildParams params;
+  params.orientation_face = surface::FaceFootprint{0.04, -0.01, Vector3d::UnitX(), 0.0};
+  const auto refused = surface::buildSurfaceModel(mesh, params);
+  CHECK_FALSE(refused.ok());
+  CHECK(refused.error.find("orientation_face.width_m") != std::string::npos);
+}
+
+TEST_CASE("face field: ridges under the face average out along its array, not across",
+          "[surface][face]") {
+  // 10 mm ridges, 1 mm high (their slopes reach 32 deg): a 40 mm array across them spans four
+  // wavelengths and stays level; the 12 mm width across them spans only 1.2 and tilts.
+  const auto mesh = corrugation(0.010, 0.001);
+  const auto across_ridges = buildFace(mesh, Vector3d::Zero(), Vector3d::UnitX());
+  const auto along_ridges = buildFace(mesh, Vector3d::Zero(), Vector3d::UnitY());
+  double rms_across = 0.0, rms_along = 0.0;
+  int counted = 0;
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    if (mesh.vertices[i].head<2>().norm() > 0.025) continue;
+    rms_across += std::pow(angle(across_ridges->orientation_normals[i], Vector3d::UnitZ()), 2);
+    rms_along += std::pow(angle(along_ridges->orientation_normals[i], Vector3d::UnitZ()), 2);
+    ++counted;
+  }
+  REQUIRE(counted > 1000);
+  rms_across = std::sqrt(rms_across / counted) * 180.0 / M_PI;
+  rms_along = std::sqrt(rms_along / counted) * 180.0 / M_PI;
+  INFO("tilt RMS: array across the ridges " << rms_across << " deg, along them " << rms_along);
+  CHECK(rms_across < 1.5);
+  CHECK(rms_along > 3.0 * rms_across);
+}
+
+TEST_CASE("face field: it moves exactly with the mesh under a rigid motion", "[surface][face]") {
+  geometry::BrainDomeParams params;
+  params.rings = 40;
+  const geometry::BrainDome dome(params);
+  const Vector3d crown = dome.levelCrown();
+  const Eigen::Matrix3d rotation =
+      Eigen::AngleAxisd(0.7, Vector3d(0.3, -0.5, 0.8).normalized()).toRotationMatrix();
+  const Vector3d translation(0.41, -0.27, 0.18);
+  geometry::TriangleMesh moved = dome.mesh();
+  for (Vector3d& v : moved.vertices) v = rotation * v + translation;
+  const Vector3d direction(1, -1, 0);
+  const auto before = buildFace(dome.mesh(), crown, direction);
+  const auto after = buildFace(moved, rotation * crown + translation, rotation * direction,
+                               rotation * Vector3d::UnitX());
+  REQUIRE(after->mesh.vertices.size() == before->mesh.vertices.size());
+  double worst = 0.0;
+  for (std::size_t v = 0; v < before->mesh.vertices.size(); ++v) {
+    worst = std::max(
+        worst, angle(rotation * before->orientation_normals[v], after->orientation_normals[v]));
+  }
+  INFO("largest change of the field under the motion: " << worst * 180.0 / M_PI << " deg");
+  // Up to round-off: the chart moves by ~1e-7 m, which may carry a vertex over a key cell's
+  // border (a neighbouring key, 3 mm away, then speaks for it).
+  CHECK(worst * 180.0 / M_PI < 0.05);
+}

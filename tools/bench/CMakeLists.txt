@@ -3,7 +3,7 @@
 add_executable(ius-bench bench_main.cpp bench_registry.cpp bench_selection.cpp)
 target_include_directories(ius-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(ius-bench PRIVATE ius_board ius_alloc_counter)
-foreach(area model surface peers controller can perception runtime ultrasound)
+foreach(area model surface peers controller can perception runtime ultrasound lockstep)
   if(IUS_ONLY_TESTS AND NOT area IN_LIST IUS_ONLY_TESTS)
     continue()
   endif()

@@ -1,6 +1,30 @@
 #include "apps/control/control_loop.hpp"
 
+#include <cmath>
+#include <limits>
+
 namespace ius::apps {
+
+namespace {
+
+bool isSurfaceMode(runtime::CommandType mode) {
+  return mode == runtime::CommandType::kApproach || mode == runtime::CommandType::kContact ||
+         mode == runtime::CommandType::kRaster;
+}
+
+// Waypoints the setpoint generator has left, +1 while it moves: the core's own count where it
+// has one, else from its generator (queued + 1 unless idle).
+template <typename Core>
+std::uint64_t pendingWaypointsOf(const Core& core) noexcept {
+  if constexpr (requires { core.pendingWaypoints(); }) {
+    return static_cast<std::uint64_t>(core.pendingWaypoints());
+  } else {
+    const auto& setpoints = core.setpoints();
+    return setpoints.idle() ? 0u : static_cast<std::uint64_t>(setpoints.queued()) + 1u;
+  }
+}
+
+}  // namespace
 
 ControlLoop::ControlLoop(const board::Board& board, runtime::CycleTrigger& trigger,
                          OperatorLinks links, runtime::CycleStatistics& stats,
@@ -22,6 +46,7 @@ ControlLoop::ControlLoop(const board::Board& board, runtime::CycleTrigger& trigg
 
 void ControlLoop::sendResult(const runtime::CommandResult& result) noexcept {
   if (links_.results != nullptr) links_.results->tryPush(result);  // the server drains it
+  status_.results_sent.fetch_add(1, std::memory_order_release);
   runtime::LogRecord record;
   record.time_ns = runtime::monotonicNowNs();
   record.cycle = state_.cycle;
@@ -33,6 +58,71 @@ void ControlLoop::sendResult(const runtime::CommandResult& result) noexcept {
   logger_.log(record);
   if (result.refusal != runtime::Refusal::kNone) return;
   status_.last_command.store(result.sequence, std::memory_order_relaxed);
+}
+
+void ControlLoop::attachTelemetry(TelemetryWriter* writer, std::uint32_t every_cycles,
+                                  std::int64_t time_origin_ns) {
+  telemetry_ = writer;
+  telemetry_every_ = every_cycles < 1 ? 1 : every_cycles;
+  time_origin_ns_ = time_origin_ns;
+  if (core_ != nullptr) {
+    const safety::EventLog& log = core_->safetyData().log;
+    events_seen_ = log.size() + log.dropped();
+  }
+}
+
+void ControlLoop::recordTelemetry(const runtime::CycleTick& tick, const CoreOutput& out) noexcept {
+  if (time_origin_ns_ < 0) time_origin_ns_ = tick.time_ns;
+  // Divided (correctly rounded), not multiplied by 1e-9: 0.501 s is written as 0.501.
+  const std::int64_t since_origin_ns = tick.time_ns - time_origin_ns_;
+  const double t_s = static_cast<double>(since_origin_ns) / 1e9;
+  if (core_ != nullptr) {
+    // New monitor events since the last cycle (the log keeps the newest; a clear restarts it).
+    const safety::EventLog& log = core_->safetyData().log;
+    const std::size_t total = log.size() + log.dropped();
+    if (total < events_seen_) events_seen_ = 0;
+    std::size_t fresh = total - events_seen_;
+    if (fresh > log.size()) fresh = log.size();
+    for (std::size_t i = log.size() - fresh; i < log.size(); ++i) {
+      const safety::Event& event = log[i];
+      SafetyEventRow row;
+      row.cycle = event.cycle;
+      const std::int64_t cycles_ago = static_cast<std::int64_t>(tick.cycle) - event.cycle;
+      row.t_s = static_cast<double>(since_origin_ns - cycles_ago * trigger_.periodNs()) / 1e9;
+      row.watch = event.watch;
+      row.action = event.reaction;
+      row.value = event.value;
+      row.limit = event.limit;
+      telemetry_->pushEvent(row);
+    }
+    events_seen_ = total;
+  }
+  if (tick.cycle % telemetry_every_ != 0) return;
+  TelemetryRow row;
+  row.t_s = t_s;
+  row.cycle = tick.cycle;
+  row.mode = static_cast<std::uint8_t>(mode_);
+  row.restarted = core_ == nullptr || core_->restarted();
+  row.safety = static_cast<std::uint8_t>(out.safety);
+  row.in_contact = out.in_contact;
+  row.force_n = out.normal_force_n;
+  for (int i = 0; i < 7; ++i) {
+    row.q[i] = state_.q[i];
+    row.tau[i] = tau_[i];
+  }
+  for (int k = 0; k < 6; ++k) row.wrench[k] = state_.wrench[k];
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  row.rho.fill(kNaN);
+  row.rho_d.fill(kNaN);
+  if (core_ != nullptr && !core_->restarted() && isSurfaceMode(mode_)) {
+    const controller::SurfaceCoordinates& c = core_->controllerData().coordinates;
+    row.rho = {c.rho[0], c.rho[1], c.rho[2], c.axis_misalignment_rad * 180.0 / M_PI};
+    const auto& p = core_->setpoint().position;
+    row.rho_d = {p[0], p[1], p[2], p[3]};
+  }
+  for (int k = 0; k < 3; ++k) row.tcp_position[k] = state_.tcp_position[k];
+  for (int k = 0; k < 4; ++k) row.tcp_orientation[k] = state_.tcp_orientation[k];
+  telemetry_->pushRow(row);
 }
 
 void ControlLoop::applyCommand(const runtime::Command& command) noexcept {
@@ -71,6 +161,7 @@ void ControlLoop::run() noexcept {
     state_.cycle = tick.cycle;
     state_.monotonic_ns = tick.woke_ns;
     const bool io_ok = io_ != nullptr && io_->read(state_);
+    CoreOutput out;
 
     if (core_ != nullptr && io_ != nullptr) {
       CoreInput in = coreInputFromIo(*io_, state_, io_ok, static_cast<std::int64_t>(tick.cycle));
@@ -85,7 +176,6 @@ void ControlLoop::run() noexcept {
       }
       if (commanded) command_stamp_s_ = in.time_s;
       in.command_stamp_s = command_stamp_s_;
-      CoreOutput out;
       core_->step(in, out);
       tau_ = out.tau;
       core::applyRequestsToIo(out, *io_);
@@ -107,6 +197,7 @@ void ControlLoop::run() noexcept {
       status_.drives_enabled.store(in.drives_enabled, std::memory_order_relaxed);
       status_.torque_on.store(out.torque_enabled, std::memory_order_relaxed);
       status_.tare.store(static_cast<std::uint32_t>(core_->tare()), std::memory_order_relaxed);
+      status_.pending_waypoints.store(pendingWaypointsOf(*core_), std::memory_order_relaxed);
     }
     // The stop is latched by the step that just ran: now it counts as applied.
     if (links_.stop != nullptr && stop_request != stop_seen_)
@@ -121,6 +212,7 @@ void ControlLoop::run() noexcept {
     stats_.recordStep(tick.woke_ns, sent_ns);
 
     if (state_writer_ != nullptr) state_writer_->publish(state_);
+    if (telemetry_ != nullptr) recordTelemetry(tick, out);
     runtime::LogRecord record;
     record.time_ns = tick.woke_ns;
     record.cycle = tick.cycle;

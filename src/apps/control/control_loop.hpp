@@ -6,10 +6,15 @@
 // Without a RobotIo and a ControlCore the loop runs the runtime alone (state = the board's
 // posture, torque 0) so scheduling, statistics, commands, shm and the logger can be measured;
 // motion commands are then refused (nothing could apply them).
+//
+// Telemetry (attachTelemetry): every N-th cycle a TelemetryRow, and every new safety-monitor
+// event a SafetyEventRow, go to the TelemetryWriter's rings (no allocation; a full ring drops
+// and counts). Events are found by diffing the monitor's fixed-size event log each cycle.
 #include <array>
 #include <atomic>
 #include <cstdint>
 
+#include "apps/control/telemetry_writer.hpp"
 #include "board/board.hpp"
 #include "control/core/control_core.hpp"
 #include "control/core/robot_io.hpp"
@@ -46,6 +51,8 @@ struct ControlLoopStatus {  // written by the RT loop, read by the command serve
   std::atomic<bool> io_attached{false};
   std::atomic<std::uint32_t> safety_state{0};  // safety::SafetyState
   std::atomic<double> normal_force_n{0.0};
+  std::atomic<std::uint64_t> results_sent{0};       // command results the loop has answered
+  std::atomic<std::uint64_t> pending_waypoints{0};  // setpoint waypoints left (+1 while moving)
 };
 
 // The operator's side of the loop: commands in, results out, the stop path, the supervising
@@ -64,11 +71,17 @@ class ControlLoop {
               ipc::RobotStateWriter* state_writer, RobotIo* io, ControlCore* core = nullptr);
   // RT thread body: runs until the trigger stops.
   void run() noexcept;
+  // Not RT, before run(): telemetry rows every `every_cycles` cycles (>= 1) and the safety
+  // events into `writer`. t_s counts from `time_origin_ns` on the trigger's clock (-1: the
+  // loop's first cycle).
+  void attachTelemetry(TelemetryWriter* writer, std::uint32_t every_cycles,
+                       std::int64_t time_origin_ns = -1);
   const ControlLoopStatus& status() const { return status_; }
 
  private:
   void applyCommand(const runtime::Command& command) noexcept;
   void sendResult(const runtime::CommandResult& result) noexcept;
+  void recordTelemetry(const runtime::CycleTick& tick, const CoreOutput& out) noexcept;
 
   runtime::CycleTrigger& trigger_;
   OperatorLinks links_;
@@ -85,6 +98,10 @@ class ControlLoop {
   std::array<double, 7> tau_{};
   runtime::CommandType mode_ = runtime::CommandType::kGravity;
   ControlLoopStatus status_;
+  TelemetryWriter* telemetry_ = nullptr;
+  std::uint32_t telemetry_every_ = 1;
+  std::int64_t time_origin_ns_ = -1;
+  std::size_t events_seen_ = 0;  // the event log's size + dropped at the last cycle
 };
 
 }  // namespace ius::apps

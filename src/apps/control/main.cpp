@@ -8,6 +8,11 @@
 // runs the category-1 stop before the loop ends; then the nodes are put into NMT
 // Pre-operational (the drives stay disabled, their PDOs stop) and the statistics are printed
 // and exported. --candump DIR records every bus as a can-utils log (DIR/<bus>.log).
+// --telemetry DIR writes DIR/telemetry.csv (every --telemetry-every cycles) and
+// DIR/safety_events.csv from the RT loop through lock-free rings (telemetry_writer.hpp); t_s is
+// the loop's clock since this process's first cycle (ius-sim's simulated time in lockstep).
+// Against a gated ius-sim (ius-sim --gate, an orchestrator pausing the clock) pass a long
+// --sim-lost-after: a clock paused at the gate is not a lost simulator.
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -26,6 +31,7 @@
 #include "apps/control/mesh_ingest.hpp"
 #include "apps/control/shared_clock_trigger.hpp"
 #include "apps/control/surface_swap.hpp"
+#include "apps/control/telemetry_writer.hpp"
 #include "board/board.hpp"
 #include "common/board_path.hpp"
 #include "common/command_line.hpp"
@@ -68,6 +74,10 @@ struct Options {
   int log_keep = 8;          // rotated logs kept
   double tare_max_age_s = 3600.0;
   std::string candump_dir;  // record every bus there
+  std::string telemetry_dir;
+  int telemetry_every = 1;
+  double sim_lost_after_s = ius::apps::SharedClockTrigger::kDefaultLostAfterS;
+  double ack_timeout_s = 2.0;  // wall s for the RT loop's answer to a command
 };
 
 std::optional<int> parseOptions(int argc, char** argv, Options& options) {
@@ -106,12 +116,31 @@ std::optional<int> parseOptions(int argc, char** argv, Options& options) {
       ->capture_default_str();
   app.add_option("--candump", options.candump_dir,
                  "record every CAN bus to DIR/<bus>.log (can-utils candump format)");
+  app.add_option("--telemetry", options.telemetry_dir,
+                 "write DIR/telemetry.csv and DIR/safety_events.csv (the run folder's columns)");
+  app.add_option("--telemetry-every", options.telemetry_every,
+                 "one telemetry row every N control cycles")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  app.add_option("--sim-lost-after", options.sim_lost_after_s,
+                 "wall seconds the simulator's clock may stand still before it counts as lost "
+                 "(long against a gated ius-sim)")
+      ->check(ius::cli::positiveNumber())
+      ->capture_default_str();
+  app.add_option("--ack-timeout", options.ack_timeout_s,
+                 "wall seconds a command waits for the RT loop's answer (long against a gated "
+                 "ius-sim, whose clock runs only as the orchestrator lets it)")
+      ->check(ius::cli::positiveNumber())
+      ->capture_default_str();
   if (const auto exit_code = ius::cli::parse(app, argc, argv)) return exit_code;
   options.rt = !no_rt;
   return std::nullopt;
 }
 
-std::string describeStatus(const ius::apps::ControlLoopStatus& s) {
+// queued: commands the server has put into the RT queue; stops: stop requests made so far;
+// meshes: meshes swapped into the RT loop's surface slot.
+std::string describeStatus(const ius::apps::ControlLoopStatus& s, std::uint64_t queued,
+                           std::uint64_t stops, std::uint64_t meshes) {
   using namespace ius;
   const auto state = static_cast<safety::SafetyState>(s.safety_state.load());
   return std::string("mode=") +
@@ -124,7 +153,10 @@ std::string describeStatus(const ius::apps::ControlLoopStatus& s) {
          " drives=" + (s.drives_enabled.load() ? "enabled" : "disabled") +
          " torque=" + (s.torque_on.load() ? "on" : "off") +
          " tare=" + core::toString(static_cast<core::TareState>(s.tare.load())) +
-         " force=" + std::to_string(s.normal_force_n.load());
+         " force=" + std::to_string(s.normal_force_n.load()) + " queued=" + std::to_string(queued) +
+         " setpoints=" + std::to_string(s.pending_waypoints.load()) +
+         " results=" + std::to_string(s.results_sent.load()) + " stops=" + std::to_string(stops) +
+         " meshes=" + std::to_string(meshes);
 }
 
 struct ShutdownStop {
@@ -199,7 +231,8 @@ int run(const Options& options, const ius::board::Board& board) {
   // The cycle source: ius-sim's shared clock in lockstep, else the wall clock.
   std::unique_ptr<runtime::CycleTrigger> trigger_owner;
   if (sim_clock) {
-    trigger_owner = std::make_unique<SharedClockTrigger>(*sim_clock, *sim_done, period_ns);
+    trigger_owner = std::make_unique<SharedClockTrigger>(*sim_clock, *sim_done, period_ns,
+                                                         options.sim_lost_after_s);
   } else {
     trigger_owner = std::make_unique<runtime::WallClockTrigger>(period_ns);
   }
@@ -243,20 +276,30 @@ int run(const Options& options, const ius::board::Board& board) {
   links.stop = &stop_channel;
   links.client_activity = &client_activity;
   ControlLoop loop(board, trigger, links, *stats, logger, &state_writer, io, io ? &core : nullptr);
+  std::unique_ptr<TelemetryWriter> telemetry;
+  if (!options.telemetry_dir.empty()) {
+    telemetry = std::make_unique<TelemetryWriter>(options.telemetry_dir);
+    telemetry->start();
+  }
 
   // `status` is the supervising client's heartbeat too (the command-age watch in surface mode).
   runtime::ServerOptions server_options;
   server_options.group = options.socket_group;
   // A reset answers when the drives report Operation Enabled (ControlCore::kResetTimeout of the
   // loop's clock, which may run slower than the wall clock in simulation).
-  server_options.ack_timeout_s = 2.0;
+  server_options.ack_timeout_s = options.ack_timeout_s;
+  const runtime::CommandServer* status_server = nullptr;  // set right below, before start()
+  std::atomic<const MeshIngest*> status_ingest{nullptr};  // set once the ingest exists
   runtime::CommandServer server(
       options.socket, runtime::commandLimitsFromBoard(board), commands, results, stop_channel,
-      [&loop, &client_activity] {
+      [&loop, &client_activity, &status_server, &stop_channel, &status_ingest] {
         client_activity.fetch_add(1, std::memory_order_relaxed);
-        return describeStatus(loop.status());
+        const MeshIngest* ingest = status_ingest.load();
+        return describeStatus(loop.status(), status_server ? status_server->queued() : 0,
+                              stop_channel.newestRequest(), ingest ? ingest->swapped() : 0);
       },
       server_options);
+  status_server = &server;
   server.start();
 
   MeshIngestHooks hooks;
@@ -275,11 +318,17 @@ int run(const Options& options, const ius::board::Board& board) {
   SurfaceSwap surface_swap(board, surface_slot);
   surface_swap.attachTo(hooks);
   MeshIngest ingest(mesh_shm, hooks, 0.001);
+  status_ingest.store(&ingest);
+  struct ForgetIngest {  // before the ingest goes, on every way out
+    std::atomic<const MeshIngest*>& ingest;
+    ~ForgetIngest() { ingest.store(nullptr); }
+  } forget_ingest{status_ingest};
   ingest.start();
 
   // The buses' start-up runs in lockstep last, right before the RT loop takes the cycles over:
   // everything that takes time (the core, the socket, the mesh ingest) is ready by then, so
   // the cycles never pause between the two (ius-sim takes a long pause for a lost controller).
+  std::int64_t first_cycle_ns = -1;  // telemetry's t = 0: this process's first cycle
   if (can_io) {
     runtime::CycleTick tick;
     canopen::StartupStatus status = canopen::StartupStatus::kInProgress;
@@ -287,6 +336,7 @@ int run(const Options& options, const ius::board::Board& board) {
     for (std::int64_t c = 0; c < limit_cycles && status == canopen::StartupStatus::kInProgress &&
                              g_signal.load() == 0 && trigger.waitForCycle(tick);
          ++c) {
+      if (first_cycle_ns < 0) first_cycle_ns = tick.time_ns;
       status = can_io->startup();
       trigger.cycleDone(tick);
     }
@@ -310,6 +360,7 @@ int run(const Options& options, const ius::board::Board& board) {
     std::fprintf(stderr, "ius-control: CAN start-up done (%d masters)\n", can_io->masterCount());
   }
 
+  if (telemetry) loop.attachTelemetry(telemetry.get(), options.telemetry_every, first_cycle_ns);
   runtime::RtThreadConfig rt_config;
   rt_config.name = "ius-control-rt";
   if (options.rt) {
@@ -353,6 +404,9 @@ int run(const Options& options, const ius::board::Board& board) {
     }
     trigger.requestStop();
   }
+  // The RT loop has ended (an orchestrator holding the clock may let it run on now).
+  std::fprintf(stderr, "ius-control: RT loop ended at cycle %llu\n",
+               static_cast<unsigned long long>(loop.status().cycle.load()));
   // The loop has ended with torque off: the nodes go to NMT Pre-operational (CiA 301), on a
   // fresh trigger of the same clock (the simulator waits for these cycles as for the loop's).
   if (can_io && !loop.status().trigger_lost.load() && !loop.status().torque_on.load()) {
@@ -379,6 +433,16 @@ int run(const Options& options, const ius::board::Board& board) {
   ingest.stop();
   server.stop();
   const runtime::LoggerTotals totals = logger.stop();
+  if (telemetry) {
+    const TelemetryTotals written = telemetry->stop();
+    std::printf(
+        "telemetry_rows_written %llu count\ntelemetry_rows_dropped %llu count\n"
+        "telemetry_events_written %llu count\ntelemetry_events_dropped %llu count\n",
+        static_cast<unsigned long long>(written.rows_written),
+        static_cast<unsigned long long>(written.rows_dropped),
+        static_cast<unsigned long long>(written.events_written),
+        static_cast<unsigned long long>(written.events_dropped));
+  }
 
   std::printf("%s", runtime::formatCycleSummary(stats->summary()).c_str());
   std::printf("log_records_written %llu count\nlog_records_dropped %llu count\n",

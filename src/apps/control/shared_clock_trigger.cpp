@@ -1,7 +1,6 @@
 #include "apps/control/shared_clock_trigger.hpp"
 
-#include <time.h>
-
+#include <algorithm>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
@@ -9,22 +8,16 @@
 namespace ius::apps {
 
 namespace {
-// The poll interval grows with the wait: short while the simulator keeps up (lockstep speed),
-// longer once it has stalled (a loaded machine or a dead simulator: little CPU either way).
-constexpr std::int64_t kFastPollNs = 5'000;
-constexpr std::int64_t kSlowPollNs = 100'000;
-constexpr std::int64_t kIdlePollNs = 1'000'000;
-constexpr std::int64_t kSlowAfterNs = 1'000'000;
-constexpr std::int64_t kIdleAfterNs = 100'000'000;
+// A short spin first (the simulator often passes the boundary within microseconds of our last
+// cycle's end when it has little to do), then futex sleeps on the clock's change counter,
+// bounded so that a stop request and the loss bound are seen within a millisecond.
+constexpr std::int64_t kSpinNs = 20'000;
+constexpr std::int64_t kSleepBoundNs = 1'000'000;
 
-std::int64_t pollInterval(std::int64_t waited_ns) noexcept {
-  if (waited_ns < kSlowAfterNs) return kFastPollNs;
-  return waited_ns < kIdleAfterNs ? kSlowPollNs : kIdlePollNs;
-}
-
-void pause(std::int64_t ns) noexcept {
-  const timespec ts{0, static_cast<long>(ns)};
-  nanosleep(&ts, nullptr);
+inline void cpuRelax() noexcept {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#endif
 }
 }  // namespace
 
@@ -48,7 +41,9 @@ bool SharedClockTrigger::waitForCycle(runtime::CycleTick& tick) noexcept {
   if (lost()) return false;
   if (next_ns_ < 0) next_ns_ = clock_.nowNs();  // the simulator waits at this boundary
   std::int64_t wait_start = -1;
-  while (clock_.nowNs() < next_ns_) {
+  for (;;) {
+    const std::uint32_t seen = clock_.changes();  // before the check: no change is missed
+    if (clock_.nowNs() >= next_ns_) break;
     if (stop_.load(std::memory_order_relaxed)) return false;
     const std::int64_t now = runtime::monotonicNowNs();
     if (wait_start < 0) wait_start = now;
@@ -57,7 +52,11 @@ bool SharedClockTrigger::waitForCycle(runtime::CycleTick& tick) noexcept {
       declareLost(waited);
       return false;
     }
-    pause(pollInterval(waited));
+    if (waited < kSpinNs) {
+      cpuRelax();
+      continue;
+    }
+    clock_.waitForChange(seen, std::min(kSleepBoundNs, lost_after_ns_ - waited + 1));
   }
   if (stop_.load(std::memory_order_relaxed)) return false;
   tick.cycle = cycle_++;

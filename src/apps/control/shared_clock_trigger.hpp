@@ -4,8 +4,11 @@
 // the "<clock>_done" clock, which the simulator waits for before it moves past the next
 // boundary (lockstep across processes). This is the simulation's cycle source, never the
 // hardware's (that is WallClockTrigger).
-// The wait polls the clock with bounded sleeps (5 us while the simulator keeps up, 100 us once
-// it has kept us waiting 1 ms, 1 ms after 100 ms), so a stalled simulator costs little CPU.
+// The wait spins for up to 20 us, then sleeps on the clock's cross-process futex
+// (SharedClock::waitForChange, at most 1 ms at a time), so the cycle starts within microseconds
+// of the simulator reaching the boundary and a stalled simulator costs little CPU. The wait's
+// only system calls are that futex wait and clock reads; cycleDone() sets the done clock, which
+// wakes the simulator with one non-blocking FUTEX_WAKE when it sleeps on it. Allocation-free.
 // If the clock does not reach the next boundary within `lost_after_s` of wall time the
 // simulator is taken as gone (killed, hung): waitForCycle() returns false, lost() is true and
 // lostReason() says which clock stopped where. The bound is wall time, not periods, because the

@@ -5,9 +5,12 @@
 // cycle it has finished to the clock "<NAME>_done"; before moving past a control-period
 // boundary the simulator waits for that cycle, so the whole run is deterministic in simulated
 // time and runs as fast as both processes allow (or no faster than the wall clock with
-// --realtime). The phantom mesh is published on the mesh channel, standing in for perception.
-// Losing the controller: before its first cycle the simulator waits up to --wait s of wall
-// time (then exits 1). Once it has run, a controller that finishes no cycle for
+// --realtime). Both sides wait for each other with a short spin, then on the other's clock's
+// futex (SharedClock::waitForChange), which the other's set() wakes: microseconds per handover.
+// Within a period the sub-steps move the clock without waking anyone; the boundary wakes. The
+// phantom mesh is published on the mesh channel, standing in for perception. Losing the controller:
+// before its first cycle the simulator waits up to --wait s of wall time (then exits 1). Once it
+// has run, a controller that finishes no cycle for
 // --controller-timeout s of wall time is taken as gone: the simulator then runs on in real time
 // without it (no SYNC, no RPDOs), so the drives' own SYNC-loss reaction (torque off, brake,
 // EMCY) plays out on the plant, for --after-loss simulated seconds (or to --duration), and
@@ -15,6 +18,11 @@
 // Shared memory: the clocks and virtual buses are created fresh at start and unlinked at every
 // exit that runs the process's code (clean end, SIGTERM, SIGINT, an error).
 // --candump DIR records every bus as a can-utils log (DIR/<bus>.log) in simulated time.
+// --gate: a third shared clock "<NAME>_gate" (created at the start time, i.e. paused at 0 s)
+// that an orchestrator moves (src/orchestrator/sim_gate.hpp); the simulator never advances
+// from a boundary at or past the gate's value and waits there (on the gate's futex), so commands
+// sent while it is paused take effect at a known simulated time. The controller-loss timeout
+// does not run while the gate holds the clock (the controller waits for the clock then).
 #include <time.h>
 
 #include <atomic>
@@ -65,6 +73,7 @@ struct Options {
   double silence_at_s = 0.0;
   bool check = false;  // run the start-up checks, print them, exit
   std::string candump_dir;
+  bool gate = false;
 };
 
 // nullopt: run with the options; else the exit code (help, bad arguments).
@@ -125,6 +134,9 @@ std::optional<int> parseOptions(int argc, char** argv, Options& o) {
                "none failed, else 1");
   app.add_option("--candump", o.candump_dir,
                  "record every CAN bus to DIR/<bus>.log (can-utils candump format)");
+  app.add_flag("--gate", o.gate,
+               "create the clock '<clock>_gate' (paused at 0 s) and never advance the clock from a "
+               "boundary at or past its value: an orchestrator opens it");
   return ius::cli::parse(app, argc, argv);
 }
 
@@ -133,6 +145,11 @@ std::int64_t wallNowNs() {
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
 }
+
+// Waiting for the controller or the gate: a spin this long, then futex sleeps this long at most
+// (each wait re-checks the stop flag and the loss bounds).
+constexpr double kSpinS = 20e-6;
+constexpr std::int64_t kSleepBoundNs = 1'000'000;
 
 void sleepNs(std::int64_t ns) {
   timespec ts{static_cast<time_t>(ns / 1000000000LL), static_cast<long>(ns % 1000000000LL)};
@@ -156,6 +173,7 @@ class SharedMemoryCleanup {
     for (const std::string& bus : buses_) ius::can::VirtualBusPort::unlink(bus);
     ius::can::SharedClock::unlink(clock_);
     ius::can::SharedClock::unlink(clock_ + "_done");
+    ius::can::SharedClock::unlink(clock_ + "_gate");
   }
   std::string clock_;
   std::vector<std::string> buses_;
@@ -217,9 +235,12 @@ int run(const Options& o) {
   }
   const SharedMemoryCleanup cleanup(o.clock, bus_names);
   can::SharedClock done(o.clock + "_done", -1);
+  // Created before the clock: whoever sees the clock can attach to the gate too.
+  std::unique_ptr<can::SharedClock> gate;
+  if (o.gate) gate = std::make_unique<can::SharedClock>(o.clock + "_gate", kStartNs);
   can::SharedClock clock(o.clock, kStartNs);
   sim::BusSimulator simulator(
-      board, clock, [&clock](std::int64_t t) { clock.set(t); }, options);
+      board, clock, [&clock](std::int64_t t) { clock.setWithoutWake(t); }, options);
 
   std::unique_ptr<ipc::MeshWriter> mesh_writer;
   if (o.publish_mesh) {
@@ -229,10 +250,10 @@ int run(const Options& o) {
       throw std::runtime_error("mesh channel '" + shm + "': " + *error);
     }
   }
-  std::fprintf(stderr,
-               "ius-sim: board %s, %.0f Hz, clock '%s', phantom crown (%.4f %.4f %.4f), %s\n",
-               board.name.c_str(), board.control.rate_hz, o.clock.c_str(), scene.crown.x(),
-               scene.crown.y(), scene.crown.z(), o.realtime ? "realtime" : "as fast as lockstep");
+  std::fprintf(
+      stderr, "ius-sim: board %s, %.0f Hz, clock '%s', phantom crown (%.4f %.4f %.4f), %s\n",
+      board.name.c_str(), board.control.rate_hz, o.clock.c_str(), scene.crown.x(), scene.crown.y(),
+      scene.crown.z(), o.gate ? "gated" : (o.realtime ? "realtime" : "as fast as lockstep"));
   std::fprintf(stdout, "ready\n");
   std::fflush(stdout);
 
@@ -242,6 +263,8 @@ int run(const Options& o) {
   // --realtime, the controller's loss without it.
   std::int64_t anchor_sim_ns = kStartNs, anchor_wall_ns = wall_start;
   std::int64_t cycles = 0;
+  // Where the wall time goes: waiting (controller, gate) and simulating a period.
+  std::int64_t wall_waiting_ns = 0, wall_advancing_ns = 0;
   bool silenced = false;
   int status = 0;
   LossRecord loss;
@@ -253,7 +276,9 @@ int run(const Options& o) {
     }
     // Lockstep: the controller must have finished its cycle at this boundary.
     const std::int64_t wait_start = wallNowNs();
-    while (!loss.lost && done.nowNs() < t && !g_stop.load()) {
+    for (;;) {
+      const std::uint32_t seen = done.changes();  // before the check: no change is missed
+      if (loss.lost || done.nowNs() >= t || g_stop.load()) break;
       const bool started = done.nowNs() >= 0;
       const double waited_s = static_cast<double>(wallNowNs() - wait_start) * 1e-9;
       if (!started && waited_s > o.wait_s) {
@@ -277,7 +302,16 @@ int run(const Options& o) {
                      o.controller_timeout_s, seconds(loss.last_cycle_ns), o.after_loss_s);
         break;
       }
-      sleepNs(waited_s < 1e-3 ? 10'000 : 100'000);
+      // A short spin (the controller's step is often that short), then the done clock's futex.
+      if (waited_s < kSpinS) continue;
+      done.waitForChange(seen, kSleepBoundNs);
+    }
+    if (g_stop.load()) break;
+    // The orchestrator's gate: this boundary's cycle has run; go on only while short of it.
+    while (gate && !loss.lost && !g_stop.load()) {
+      const std::uint32_t seen = gate->changes();
+      if (clock.nowNs() < gate->nowNs()) break;
+      gate->waitForChange(seen, kSleepBoundNs);
     }
     if (g_stop.load()) break;
     if (o.silence_node >= 0 && !silenced && seconds(t) >= o.silence_at_s) {
@@ -286,7 +320,11 @@ int run(const Options& o) {
       }
       silenced = true;
     }
+    const std::int64_t advance_start = wallNowNs();
+    wall_waiting_ns += advance_start - wait_start;
     simulator.advance(period_ns);
+    clock.set(clock.nowNs());  // the boundary: wakes the controller (sub-steps do not)
+    wall_advancing_ns += wallNowNs() - advance_start;
     ++cycles;
     if (loss.lost) {
       const sim::PlantState& s = simulator.plant().state();
@@ -305,6 +343,9 @@ int run(const Options& o) {
   std::printf("sim_cycles %lld count\nsim_time_s %.3f s\nsim_wall_s %.3f s\n",
               static_cast<long long>(cycles), static_cast<double>(cycles) * period_ns * 1e-9,
               wall_s);
+  std::printf("sim_wall_waiting_s %.3f s\nsim_wall_advancing_s %.3f s\n",
+              static_cast<double>(wall_waiting_ns) * 1e-9,
+              static_cast<double>(wall_advancing_ns) * 1e-9);
   std::printf("sim_contact_force_n %.4f N\nsim_brakes %d\n", s.contact.force.norm(),
               simulator.plant().brakesEngaged() ? 1 : 0);
   std::printf("sim_controller_lost %d\n", loss.lost ? 1 : 0);

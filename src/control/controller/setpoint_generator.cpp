@@ -90,8 +90,10 @@ PushResult SetpointGenerator::push(const Waypoint& waypoint) {
   return PushResult::kOk;
 }
 
-PushResult SetpointGenerator::pushApproach(const Vector2& s, double height, double speed_m_s) {
-  if (!s.allFinite() || !std::isfinite(height) || !std::isfinite(speed_m_s)) {
+PushResult SetpointGenerator::pushApproach(const Vector2& s, double height, double speed_m_s,
+                                           double psi_rad) {
+  if (!s.allFinite() || !std::isfinite(height) || !std::isfinite(speed_m_s) ||
+      std::isinf(psi_rad)) {
     return PushResult::kNonFinite;
   }
   if (speed_m_s < 0.0) return PushResult::kBadSpeed;
@@ -99,8 +101,9 @@ PushResult SetpointGenerator::pushApproach(const Vector2& s, double height, doub
   const Vector4 from = final_target_;
   const double travel_height = std::max(from(2), height);
   push({Vector4(from(0), from(1), travel_height, from(3)), 0.0});
-  push({Vector4(s(0), s(1), travel_height, from(3)), speed_m_s});
-  push({Vector4(s(0), s(1), height, from(3)), 0.0});
+  const double psi = std::isnan(psi_rad) ? from(3) : psi_rad;
+  push({Vector4(s(0), s(1), travel_height, psi), speed_m_s});
+  push({Vector4(s(0), s(1), height, psi), 0.0});
   return PushResult::kOk;
 }
 

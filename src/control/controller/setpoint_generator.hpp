@@ -4,6 +4,7 @@
 // acceleration and jerk limit (tangent (s1, s2) as one planar speed, normal d, rotation psi).
 // Pushing and stepping allocate nothing; a push that does not fit is refused as a whole.
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 
 #include <Eigen/Core>
@@ -74,7 +75,9 @@ class SetpointGenerator {
   PushResult push(const Waypoint& waypoint);
   // To height d = height above (s1, s2): rise (or stay) first, move across, then descend, so the
   // probe never moves sideways closer to the surface than it already is.
-  PushResult pushApproach(const Vector2& s, double height, double speed_m_s = 0.0);
+  // psi_rad (finite): the probe turns to it while it moves across (NaN: keeps its psi).
+  PushResult pushApproach(const Vector2& s, double height, double speed_m_s = 0.0,
+                          double psi_rad = std::numeric_limits<double>::quiet_NaN());
   // Changes d only (e.g. into contact), at the normal limits.
   PushResult pushDepth(double d);
   // Boustrophedon raster at the last queued d and psi.

@@ -95,6 +95,7 @@ bool ControlCore::startSurfaceMode() noexcept {
   const Eigen::Vector3d x_axis = controller_data_.tcp_pose.rotation.col(0);
   const double psi = std::atan2(-x_axis.dot(point_.frame.col(1)), x_axis.dot(point_.frame.col(0)));
   setpoints_.reset(controller::Vector4(point_.s.x(), point_.s.y(), point_.signed_distance, psi));
+  setpoint_moving_ = false;
   // The null-space posture becomes the configuration the arm is in: otherwise the switch from
   // the joint hold pulls the elbow towards the board's posture at once.
   controller_model_.posture = q_;
@@ -115,8 +116,8 @@ CommandResult ControlCore::checkSurfaceCommand(const runtime::Command& command) 
   if (surface_ == nullptr) return resultFor(command, Refusal::kNoMesh);
   if (!point_.valid) return resultFor(command, Refusal::kNotOnSurface);
   if (tare_ != TareState::kVerified) return resultFor(command, Refusal::kNotTared);
-  if (command.type == CommandType::kRaster && mode_ != CommandType::kContact &&
-      mode_ != CommandType::kRaster) {
+  if ((command.type == CommandType::kRaster || command.type == CommandType::kPath) &&
+      mode_ != CommandType::kContact && mode_ != CommandType::kRaster) {
     return resultFor(command, Refusal::kNotInContactMode);
   }
   // The orientation watch runs in every surface mode: a start it would trip at once is refused.
@@ -186,7 +187,8 @@ ApplyOutcome ControlCore::applySurface(const runtime::Command& command) noexcept
   }
   controller::PushResult r = controller::PushResult::kOk;
   if (command.type == CommandType::kApproach) {
-    r = setpoints_.pushApproach(controller::Vector2(command.s1_m, command.s2_m), command.height_m);
+    r = setpoints_.pushApproach(controller::Vector2(command.s1_m, command.s2_m), command.height_m,
+                                0.0, command.psi_rad);
   } else if (command.type == CommandType::kContact) {
     r = setpoints_.pushDepth(command.distance_m);
   } else {
@@ -206,6 +208,40 @@ ApplyOutcome ControlCore::applySurface(const runtime::Command& command) noexcept
   }
   mode_ = command.type;
   return outcome;
+}
+
+ApplyOutcome ControlCore::applyPath(const runtime::Command& command) noexcept {
+  ApplyOutcome outcome;
+  outcome.result = checkSurfaceCommand(command);  // in contact: the setpoints are running
+  if (outcome.result.refusal != Refusal::kNone) return outcome;
+  const runtime::PathPoints& path = command.path;
+  const std::size_t free = setpoints_.freeSlots();
+  if (path.count < 1 || static_cast<std::size_t>(path.count) > free) {
+    outcome.result = resultFor(command, Refusal::kWaypointsFull, static_cast<int>(free),
+                               static_cast<double>(path.count),
+                               static_cast<double>(controller::SetpointGenerator::kCapacity));
+    return outcome;
+  }
+  // The parser checked these; the RT side does not trust a command it did not parse. All or
+  // none: every point is checked before any is queued.
+  if (!(path.speed_m_s > 0.0 && path.speed_m_s <= probe_speed_max_)) {
+    outcome.result = resultFor(command, Refusal::kSetpointRejected, -1,
+                               static_cast<double>(controller::PushResult::kBadSpeed));
+    return outcome;
+  }
+  for (int i = 0; i < path.count; ++i) {
+    if (!std::isfinite(path.s1_m[i]) || !std::isfinite(path.s2_m[i])) {
+      outcome.result = resultFor(command, Refusal::kSetpointRejected, i,
+                                 static_cast<double>(controller::PushResult::kNonFinite));
+      return outcome;
+    }
+  }
+  const double d = setpoints_.finalTarget()(2);
+  const double psi = setpoints_.finalTarget()(3);
+  for (int i = 0; i < path.count; ++i) {
+    setpoints_.push({controller::Vector4(path.s1_m[i], path.s2_m[i], d, psi), path.speed_m_s});
+  }
+  return outcome;  // the mode stays contact (or raster)
 }
 
 ApplyOutcome ControlCore::startReset(const runtime::Command& command) noexcept {
@@ -248,6 +284,7 @@ ApplyOutcome ControlCore::apply(const runtime::Command& command) noexcept {
     case CommandType::kApproach:
     case CommandType::kContact:
     case CommandType::kRaster:
+    case CommandType::kPath:
       outcome.result = checkMotionAllowed(command);
       if (outcome.result.refusal != Refusal::kNone) break;
       if (command.type == CommandType::kHold) {
@@ -263,6 +300,8 @@ ApplyOutcome ControlCore::apply(const runtime::Command& command) noexcept {
         move_duration_s_ = command.duration_s;
         move_elapsed_s_ = 0.0;
         mode_ = CommandType::kMoveJoints;
+      } else if (command.type == CommandType::kPath) {
+        outcome = applyPath(command);
       } else {
         outcome = applySurface(command);
       }
@@ -270,6 +309,11 @@ ApplyOutcome ControlCore::apply(const runtime::Command& command) noexcept {
   }
   if (!outcome.pending && outcome.result.refusal != Refusal::kNone) ++rejected_;
   return outcome;
+}
+
+std::size_t ControlCore::pendingWaypoints() const noexcept {
+  if (!isSurfaceMode(mode_) || setpoints_.idle()) return 0;
+  return setpoints_.queued() + (setpoint_moving_ ? 1 : 0);
 }
 
 bool ControlCore::takeDeferredResult(CommandResult& result) noexcept {
@@ -360,6 +404,7 @@ void ControlCore::step(const CoreInput& input, CoreOutput& output) noexcept {
   const bool surface_mode = isSurfaceMode(mode_);
   if (surface_mode) {
     setpoints_.step(controller_model_.period_s, setpoint_);
+    setpoint_moving_ = !setpoints_.idle();  // after a step, idle == no segment under way
     in.mode = controller::ControlMode::kSurfaceImpedance;
     in.surface_point = &point_;
     in.surface.position = setpoint_.position.head<3>();

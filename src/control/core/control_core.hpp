@@ -15,6 +15,9 @@
 //     damped to rest, then torque off, latched until `reset`.
 //   - Every other command is checked against its preconditions (state, drives, mesh, tare,
 //     orientation, joint limits of the whole move) and refused with the reason, or applied.
+//   - `path` appends its points to the surface setpoints at the last queued d and psi, only in
+//     contact (after `contact` or `raster`), all or none (refused when they do not fit in the
+//     free waypoints); it does not change the mode.
 //   - The F/T sensor is tared only with the probe verifiably out of contact (a surface model says
 //     it is at least kTareClearance away, the arm at rest). Until then a provisional tare taken
 //     at reset keeps force monitoring relative to that moment, and surface commands are refused.
@@ -123,6 +126,9 @@ class ControlCore {
   const controller::SetpointGenerator& setpoints() const { return setpoints_; }
   // rho_d (s1, s2, d, psi) with its derivatives, as the last surface-mode cycle stepped it.
   const controller::Setpoint& setpoint() const { return setpoint_; }
+  // Waypoints the setpoint generator has left: queued, + 1 while a segment is under way; 0 when
+  // idle or not in a surface mode (`status` setpoints=<n>). RT-safe.
+  std::size_t pendingWaypoints() const noexcept;
 
  private:
   bool startSurfaceMode() noexcept;  // resets the setpoints to the probe's own rho
@@ -130,6 +136,7 @@ class ControlCore {
   runtime::CommandResult checkSurfaceCommand(const runtime::Command& command) const noexcept;
   runtime::CommandResult checkMove(const runtime::Command& command) noexcept;
   ApplyOutcome applySurface(const runtime::Command& command) noexcept;
+  ApplyOutcome applyPath(const runtime::Command& command) noexcept;
   ApplyOutcome startReset(const runtime::Command& command) noexcept;
   void finishReset(const CoreInput& input, CoreOutput& output) noexcept;
   void updateTare(const CoreInput& input, CoreOutput& output) noexcept;
@@ -141,6 +148,7 @@ class ControlCore {
   safety::SafetyData safety_data_;
   controller::SetpointGenerator setpoints_;
   controller::Setpoint setpoint_;  // the last one stepped (setpoint())
+  bool setpoint_moving_ = false;   // a segment under way after the last step (pendingWaypoints)
   surface::SurfaceSlot* slot_;
   const surface::SurfaceModel* surface_ = nullptr;
   surface::QueryScratch scratch_;

@@ -28,6 +28,8 @@ const char* toString(CommandType type) noexcept {
       return "reset";
     case CommandType::kStatus:
       return "status";
+    case CommandType::kPath:
+      return "path";
   }
   return "unknown";
 }
@@ -109,7 +111,7 @@ class ArgumentReader {
 };
 
 constexpr const char* kKnown =
-    "hold, gravity, move_joints, approach, contact, raster, stop, reset, status";
+    "hold, gravity, move_joints, approach, contact, raster, path, stop, reset, status";
 
 }  // namespace
 
@@ -159,10 +161,12 @@ CommandParse parseCommand(std::string_view line, const CommandLimits& limits) {
   } else if (name == "approach") {
     command.type = CommandType::kApproach;
     const double extent = limits.raster_extent_max_m;
-    ok = args.count(3, "s1 s2 in m, height in m") &&
+    const bool with_psi = words.size() == 5;
+    ok = (with_psi || args.count(3, "s1 s2 in m, height in m, optionally psi in rad")) &&
          args.read(1, "s1", -extent, extent, "m", command.s1_m) &&
          args.read(2, "s2", -extent, extent, "m", command.s2_m) &&
-         args.read(3, "height", 0.0, limits.approach_height_max_m, "m", command.height_m);
+         args.read(3, "height", 0.0, limits.approach_height_max_m, "m", command.height_m) &&
+         (!with_psi || args.read(4, "psi", -M_PI, M_PI, "rad", command.psi_rad));
   } else if (name == "contact") {
     command.type = CommandType::kContact;
     ok = args.count(1, "d_d in m, negative into tissue") &&
@@ -192,6 +196,32 @@ CommandParse parseCommand(std::string_view line, const CommandLimits& limits) {
       parse.error =
           "raster: width / spacing = " + number(r.width_m / r.spacing_m) + " lines exceeds 1000";
       ok = false;
+    }
+  } else if (name == "path") {
+    command.type = CommandType::kPath;
+    PathPoints& path = command.path;
+    const std::size_t arguments = words.size() - 1;
+    const double extent = limits.raster_extent_max_m;
+    if (arguments < 3 || arguments % 2 == 0) {
+      parse.error = "path: expected speed in m/s then 1 to " + std::to_string(kMaxPathPoints) +
+                    " points s1 s2 in m, got " + std::to_string(arguments) + " argument" +
+                    (arguments == 1 ? "" : "s");
+    } else if ((arguments - 1) / 2 > static_cast<std::size_t>(kMaxPathPoints)) {
+      parse.error = "path: points = " + std::to_string((arguments - 1) / 2) + " exceeds " +
+                    std::to_string(kMaxPathPoints) + " per line: send the rest in another path";
+    } else {
+      ok = args.read(1, "speed", 0.0, limits.probe_speed_max_m_s, "m/s", path.speed_m_s);
+      if (ok && path.speed_m_s <= 0.0) {
+        parse.error = "path: speed = " + std::string(words[1]) + " must be > 0 m/s";
+        ok = false;
+      }
+      path.count = static_cast<int>((arguments - 1) / 2);
+      for (int i = 0; ok && i < path.count; ++i) {
+        const std::size_t at = 2 + 2 * static_cast<std::size_t>(i);
+        const std::string point = std::to_string(i + 1);
+        ok = args.read(at, "s1[" + point + "]", -extent, extent, "m", path.s1_m[i]) &&
+             args.read(at + 1, "s2[" + point + "]", -extent, extent, "m", path.s2_m[i]);
+      }
     }
   } else {
     parse.error = "unknown command '" + std::string(name) + "' (expected one of: " + kKnown + ")";

@@ -40,6 +40,8 @@ const char* toString(Refusal refusal) noexcept {
       return "reset_refused";
     case Refusal::kNotAcknowledged:
       return "not_acknowledged";
+    case Refusal::kWaypointsFull:
+      return "waypoints_full";
   }
   return "unknown";
 }
@@ -75,7 +77,7 @@ std::string reason(const CommandResult& r) {
     case Refusal::kNotTared:
       return "ft_tare = none: the F/T sensor has not been tared out of contact";
     case Refusal::kNotInContactMode:
-      return "mode = not in contact: send contact before raster";
+      return "mode = not in contact: send contact before " + std::string(toString(r.type));
     case Refusal::kJointPosition:
       return joint + " = " + number(r.value) + " rad is outside the joint range (limit " +
              number(r.limit) + " rad)";
@@ -96,6 +98,9 @@ std::string reason(const CommandResult& r) {
              ": the CiA 402 fault reset / enable did not complete";
     case Refusal::kNotAcknowledged:
       return "rt_loop = no answer within " + number(r.value) + " s: the RT loop is not running";
+    case Refusal::kWaypointsFull:
+      return "points = " + number(r.value) + " do not fit: " + std::to_string(r.index) + " of " +
+             number(r.limit) + " waypoints free";
   }
   return "unknown refusal";
 }

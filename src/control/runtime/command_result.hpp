@@ -20,7 +20,7 @@ enum class Refusal : std::uint8_t {
   kNotOnSurface,       // the probe's surface point is not valid (off the chart)
   kOrientation,        // the probe axis is off the normal by more than the watch allows
   kNotTared,           // the F/T sensor has no verified out-of-contact tare yet
-  kNotInContactMode,   // raster before contact
+  kNotInContactMode,   // raster or path before contact
   kJointPosition,      // a move target outside the joint range: index, value, limit
   kJointVelocity,      // the move's peak velocity above the joint's limit: index, value, limit
   kJointAcceleration,  // the move's peak acceleration above the limit: index, value, limit
@@ -28,13 +28,14 @@ enum class Refusal : std::uint8_t {
   kSetpointRejected,   // the setpoint generator refused the pattern (value: its code)
   kResetRefused,       // reset could not re-enable the drives (value: the drive index, -1 all)
   kNotAcknowledged,    // server side: the RT loop did not answer in time
+  kWaypointsFull,      // a path's points (value) exceed the free waypoints (index) of (limit)
 };
 
 struct CommandResult {
   std::uint64_t sequence = 0;  // Command::sequence it answers
   CommandType type = CommandType::kHold;
   Refusal refusal = Refusal::kNone;
-  int index = -1;      // joint index (0-based) where the refusal names one
+  int index = -1;      // joint index (0-based) where the refusal names one; free waypoints
   double value = 0.0;  // the offending value
   double limit = 0.0;  // the limit it broke
 };

@@ -303,7 +303,8 @@ void CommandServer::advance(Client& client, Clock::time_point now) {
           rejected_.fetch_add(1);
           client.output += "error command queue full (" + std::to_string(queue_.capacity()) +
                            " pending): the RT loop is not consuming commands\n";
-        } else if (results_ == nullptr) {  // transitional: ok when queued
+        } else if (queued_.fetch_add(1, std::memory_order_release); results_ == nullptr) {
+          // transitional: ok when queued
           accepted_.fetch_add(1);
           client.output += "ok " + std::string(toString(command.type)) + " " +
                            std::to_string(command.sequence) + "\n";

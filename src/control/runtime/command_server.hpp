@@ -98,6 +98,9 @@ class CommandServer {
 
   std::uint64_t accepted() const noexcept { return accepted_.load(); }
   std::uint64_t rejected() const noexcept { return rejected_.load(); }
+  // Commands pushed into the RT queue so far (monotonic; `stop` and `status` are never queued):
+  // a client that sees it go up knows its command is in the RT loop's queue.
+  std::uint64_t queued() const noexcept { return queued_.load(std::memory_order_acquire); }
   ServerCounters counters() const noexcept;
   const ServerOptions& options() const noexcept { return options_; }
 
@@ -142,6 +145,7 @@ class CommandServer {
   std::atomic<std::uint64_t> dropped_slow_clients_{0};
   std::atomic<std::uint64_t> idle_closed_{0};
   std::atomic<std::uint64_t> evicted_{0};
+  std::atomic<std::uint64_t> queued_{0};
 };
 
 // Client side (tools, tests): connects, sends `line`, returns the reply line. Throws

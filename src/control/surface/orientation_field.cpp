@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <thread>
+
+#include "control/surface/closest_point.hpp"
 
 namespace ius::surface {
 
@@ -9,6 +12,9 @@ namespace {
 
 // The grid stays small whatever the mesh: cells of sigma / 2, at most this many per side.
 constexpr int kMaxCellsPerSide = 1024;
+// Face placements per key vertex: the face tilts onto the average of the last placement; on the
+// real cortex three bring the field within ~1 deg of the fixed point, more buy little.
+constexpr int kFacePasses = 3;
 
 struct Grid {
   int nx = 0, ny = 0;
@@ -48,17 +54,9 @@ void blurAxis(Grid& grid, const std::vector<double>& kernel, bool along_x) {
   }
 }
 
-}  // namespace
-
-std::vector<Eigen::Vector3d> smoothOrientationNormals(const geometry::TriangleMesh& mesh,
-                                                      const SurfaceChart& chart,
-                                                      const std::vector<Eigen::Vector3d>& normals,
-                                                      double sigma_m) {
-  if (!(sigma_m > 0.0) || chart.s.size() != normals.size() || normals.empty()) return normals;
-  const std::size_t n = normals.size();
-
-  // Area per vertex (a third of each adjacent triangle): the normals' weights.
-  std::vector<double> area(n, 0.0);
+// Area per vertex (a third of each adjacent triangle): the normals' weights.
+std::vector<double> vertexAreas(const geometry::TriangleMesh& mesh) {
+  std::vector<double> area(mesh.vertices.size(), 0.0);
   for (const Eigen::Vector3i& tri : mesh.triangles) {
     const Eigen::Vector3d& a = mesh.vertices[static_cast<std::size_t>(tri[0])];
     const double third = (mesh.vertices[static_cast<std::size_t>(tri[1])] - a)
@@ -67,6 +65,175 @@ std::vector<Eigen::Vector3d> smoothOrientationNormals(const geometry::TriangleMe
                          6.0;
     for (int k = 0; k < 3; ++k) area[static_cast<std::size_t>(tri[k])] += third;
   }
+  return area;
+}
+
+// The normal of the closest feature: on an edge or a vertex its pseudo-normal, so that a sample
+// on the crest between two faces does not pick one of them by round-off (the field would then
+// not move exactly with the mesh).
+const Eigen::Vector3d& featureNormal(const SurfaceModel& model, const SurfacePoint& point) {
+  const auto t = static_cast<std::size_t>(point.triangle);
+  switch (point.feature) {
+    case SurfaceFeature::kEdge:
+      return model
+          .edge_normals[static_cast<std::size_t>(model.triangle_edges[t][point.feature_index])];
+    case SurfaceFeature::kVertex:
+      return model
+          .vertex_normals[static_cast<std::size_t>(model.mesh.triangles[t][point.feature_index])];
+    case SurfaceFeature::kFace:
+      break;
+  }
+  return model.face_normals[t];
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector3d> faceAveragedOrientationNormals(
+    const geometry::TriangleMesh& mesh, const SurfaceChart& chart,
+    const std::vector<Eigen::Vector3d>& normals, const SurfaceModel& tissue,
+    const FaceFootprint& face) {
+  const std::size_t n = normals.size();
+  if (!face.enabled() || chart.s.size() != n || n == 0 || mesh.vertices.size() != n ||
+      tissue.mesh.triangles.empty()) {
+    return normals;
+  }
+  // Samples on the face no farther apart than the tissue's facets (a coarser grid aliases the
+  // facets' normals: 9 x 3 samples on the 1.5 mm facets of the real cortex are 3.5 deg RMS off
+  // the converged average), and not finer than needed.
+  const double spacing = std::max(tissue.mean_edge_length, 0.25e-3);
+  const int along = std::clamp(static_cast<int>(std::ceil(face.length_m / spacing)), 9, 41);
+  const int across = std::clamp(static_cast<int>(std::ceil(face.width_m / spacing)), 3, 13);
+
+  // The average changes over the face's width, not over the mesh's edges: evaluate it at key
+  // vertices, one per chart cell of a quarter of the width, and interpolate.
+  Eigen::Vector2d low = chart.s[0], high = chart.s[0];
+  for (const Eigen::Vector2d& p : chart.s) {
+    low = low.cwiseMin(p);
+    high = high.cwiseMax(p);
+  }
+  Grid keys;
+  keys.cell = std::max(0.25 * face.width_m, (high - low).maxCoeff() / (kMaxCellsPerSide - 2));
+  keys.origin = low - Eigen::Vector2d::Constant(0.5 * keys.cell);  // cell centres on a lattice
+  keys.nx = std::max(2, static_cast<int>(std::ceil((high.x() - keys.origin.x()) / keys.cell)) + 1);
+  keys.ny = std::max(2, static_cast<int>(std::ceil((high.y() - keys.origin.y()) / keys.cell)) + 1);
+  const std::size_t cells = static_cast<std::size_t>(keys.nx) * static_cast<std::size_t>(keys.ny);
+  std::vector<int> key(cells, -1);
+  auto cellOf = [&](const Eigen::Vector2d& s, int& x, int& y) {
+    x = std::clamp(static_cast<int>(std::floor((s.x() - keys.origin.x()) / keys.cell)), 0,
+                   keys.nx - 1);
+    y = std::clamp(static_cast<int>(std::floor((s.y() - keys.origin.y()) / keys.cell)), 0,
+                   keys.ny - 1);
+  };
+  auto centreOf = [&](int x, int y) {
+    return Eigen::Vector2d(keys.origin + keys.cell * Eigen::Vector2d(x + 0.5, y + 0.5));
+  };
+  for (std::size_t v = 0; v < n; ++v) {
+    int x = 0, y = 0;
+    cellOf(chart.s[v], x, y);
+    int& k = key[static_cast<std::size_t>(y * keys.nx + x)];
+    const Eigen::Vector2d centre = centreOf(x, y);
+    if (k < 0 || (chart.s[v] - centre).squaredNorm() <
+                     (chart.s[static_cast<std::size_t>(k)] - centre).squaredNorm()) {
+      k = static_cast<int>(v);
+    }
+  }
+
+  // At a key vertex: the face flat on the plane through it, the tissue's closest-point face
+  // normals over the face averaged; twice, the second time with the face on the first average
+  // (the face tilts to the normal it is aligned with).
+  // The face's yaw in the chart (psi, as the controller holds it: x = cos psi t1 - sin psi t2),
+  // from length_direction at the vertex nearest the chart origin; each key's face then turns
+  // with the chart's local directions, as the held probe does.
+  std::size_t centre_vertex = 0;
+  for (std::size_t v = 1; v < n; ++v) {
+    if (chart.s[v].squaredNorm() < chart.s[centre_vertex].squaredNorm()) centre_vertex = v;
+  }
+  const bool local_yaw = chart.direction1.size() == n && chart.direction2.size() == n;
+  double cos_psi = 1.0, sin_psi = 0.0;
+  if (local_yaw) {
+    const double psi = std::atan2(-face.length_direction.dot(chart.direction2[centre_vertex]),
+                                  face.length_direction.dot(chart.direction1[centre_vertex]));
+    cos_psi = std::cos(psi);
+    sin_psi = std::sin(psi);
+  }
+  // One face placement: the face on the plane through `centre` - depth * normal, with its
+  // array at psi to the chart's s1 direction at vertex `v`.
+  auto faceAverage = [&](QueryScratch& scratch, std::size_t v, const Eigen::Vector3d& normal) {
+    const Eigen::Vector3d direction =
+        local_yaw ? Eigen::Vector3d(cos_psi * chart.direction1[v] - sin_psi * chart.direction2[v])
+                  : face.length_direction;
+    Eigen::Vector3d x_axis = direction - direction.dot(normal) * normal;
+    if (x_axis.norm() < 1e-6) x_axis = normal.unitOrthogonal();  // the array along the normal
+    x_axis.normalize();
+    const Eigen::Vector3d y_axis = normal.cross(x_axis);
+    const Eigen::Vector3d centre = mesh.vertices[v] - face.depth_m * normal;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (int i = 0; i < along; ++i) {
+      for (int j = 0; j < across; ++j) {
+        const Eigen::Vector3d sample = centre + ((i + 0.5) / along - 0.5) * face.length_m * x_axis +
+                                       ((j + 0.5) / across - 0.5) * face.width_m * y_axis;
+        SurfacePoint point;
+        if (closestPoint(tissue, scratch, sample, point)) sum += featureNormal(tissue, point);
+      }
+    }
+    return sum.norm() > 1e-12 && sum.dot(normal) > 0.0 ? Eigen::Vector3d(sum.normalized()) : normal;
+  };
+  keys.values.assign(cells, Eigen::Vector3d::Zero());
+  // The keys on two threads (ingest is off the RT path; each has its own query scratch).
+  auto evaluateKeys = [&](std::size_t first, std::size_t step) {
+    QueryScratch scratch;
+    for (std::size_t c = first; c < cells; c += step) {
+      if (key[c] < 0) continue;
+      const auto v = static_cast<std::size_t>(key[c]);
+      Eigen::Vector3d r = normals[v];
+      for (int pass = 0; pass < kFacePasses; ++pass) {
+        const Eigen::Vector3d next = faceAverage(scratch, v, r);
+        const bool settled = (next - r).norm() < 1e-3;
+        r = next;
+        if (settled) break;
+      }
+      keys.values[c] = r;
+    }
+  };
+  {
+    // Rows interleaved: both threads walk the surface in order (warm query starts).
+    std::thread second([&] { evaluateKeys(1, 2); });
+    evaluateKeys(0, 2);
+    second.join();
+  }
+
+  // Each vertex: the key values at the four surrounding cell centres, bilinearly (empty cells
+  // carry no weight; the sum of unit normals is normalised).
+  std::vector<Eigen::Vector3d> averaged(n);
+  for (std::size_t v = 0; v < n; ++v) {
+    const Eigen::Vector2d g = (chart.s[v] - keys.origin) / keys.cell - Eigen::Vector2d(0.5, 0.5);
+    const int x0 = static_cast<int>(std::floor(g.x())), y0 = static_cast<int>(std::floor(g.y()));
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (int dy = 0; dy <= 1; ++dy) {
+      for (int dx = 0; dx <= 1; ++dx) {
+        const int x = x0 + dx, y = y0 + dy;
+        if (x < 0 || y < 0 || x >= keys.nx || y >= keys.ny) continue;
+        const double w =
+            (dx ? g.x() - x0 : 1.0 - (g.x() - x0)) * (dy ? g.y() - y0 : 1.0 - (g.y() - y0));
+        sum += w * keys.at(x, y);
+      }
+    }
+    // A vertex with no key around it, or an average turned away from its own normal (a fold
+    // of the chart), keeps the input normal.
+    averaged[v] = sum.norm() > 1e-9 && sum.dot(normals[v]) > 0.0 ? Eigen::Vector3d(sum.normalized())
+                                                                 : normals[v];
+  }
+  return averaged;
+}
+
+std::vector<Eigen::Vector3d> smoothOrientationNormals(const geometry::TriangleMesh& mesh,
+                                                      const SurfaceChart& chart,
+                                                      const std::vector<Eigen::Vector3d>& normals,
+                                                      double sigma_m) {
+  if (!(sigma_m > 0.0) || chart.s.size() != normals.size() || normals.empty()) return normals;
+  const std::size_t n = normals.size();
+
+  const std::vector<double> area = vertexAreas(mesh);
 
   Eigen::Vector2d low = chart.s[0], high = chart.s[0];
   for (const Eigen::Vector2d& s : chart.s) {

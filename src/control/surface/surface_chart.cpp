@@ -7,6 +7,8 @@
 #include <cmath>
 #include <limits>
 
+#include "control/surface/tangent_smoothing.hpp"
+
 namespace ius::surface {
 
 namespace {
@@ -359,10 +361,13 @@ std::optional<std::string> buildChart(const TriangleMesh& mesh, const ChartParam
   chart.direction1.resize(static_cast<std::size_t>(n));
   chart.direction2.resize(static_cast<std::size_t>(n));
   for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i) {
-    const Eigen::Vector3d nrm = normal_sum[i].normalized();
+    normal_sum[i].normalize();
+    const Eigen::Vector3d& nrm = normal_sum[i];
     chart.direction1[i] = (d1[i] - nrm * nrm.dot(d1[i])).normalized();
     chart.direction2[i] = (d2[i] - nrm * nrm.dot(d2[i])).normalized();
   }
+  smoothTangentField(mesh.vertices, normal_sum, params.direction_smoothing_m, chart.direction1);
+  smoothTangentField(mesh.vertices, normal_sum, params.direction_smoothing_m, chart.direction2);
   return std::nullopt;
 }
 

@@ -34,6 +34,10 @@ struct ChartParams {
   int max_iterations = 6;
   // Stop when an iteration lowers the ARAP energy by less than this fraction.
   double relative_tolerance = 1e-5;
+  // Gaussian sigma (m) over which the per-vertex chart directions are smoothed (the probe's yaw
+  // frame follows direction1; a perceived mesh's facet noise would turn it from vertex to
+  // vertex). 0: the one-ring directions as they are.
+  double direction_smoothing_m = 0.0;
 };
 
 struct SurfaceChart {

@@ -101,7 +101,22 @@ SurfaceBuildResult buildSurfaceModel(geometry::TriangleMesh mesh,
                    ": expected a finite value >= 0";
     return result;
   }
+  {
+    const FaceFootprint& face = params.orientation_face;
+    const char* bad = !(face.length_m >= 0.0) || !std::isfinite(face.length_m) ? "length_m"
+                      : !(face.width_m >= 0.0) || !std::isfinite(face.width_m) ? "width_m"
+                      : !(face.depth_m >= 0.0) || !std::isfinite(face.depth_m) ? "depth_m"
+                      : !face.length_direction.allFinite() || face.length_direction.norm() < 1e-9
+                          ? "length_direction"
+                          : nullptr;
+    if (bad) {
+      result.error = std::string("orientation_face.") + bad +
+                     ": expected finite sizes >= 0 and a non-zero direction";
+      return result;
+    }
+  }
   SurfaceModel::Preparation preparation;
+  std::optional<geometry::TriangleMesh> tissue_mesh;  // see orientation_face below
   try {
     preparation.input_triangles = mesh.triangles.size();
     if (params.weld_tolerance_m > 0.0) {
@@ -129,6 +144,11 @@ SurfaceBuildResult buildSurfaceModel(geometry::TriangleMesh mesh,
       preparation.region_dropped = region.dropped_triangles;
       preparation.facing = region.facing;
       mesh = std::move(region.mesh);
+    }
+    // The face-averaged orientation field averages the exact mesh the probe touches: keep it
+    // when the envelope or the subdivision replaces it below.
+    if (params.orientation_face.enabled() && (params.envelope || params.smooth_max_edge_m > 0.0)) {
+      tissue_mesh = mesh;
     }
     if (params.envelope) {
       const Eigen::Vector3d facing = preparation.facing;
@@ -357,8 +377,31 @@ SurfaceBuildResult buildSurfaceModel(geometry::TriangleMesh mesh,
       for (const int u : uses) preparation.non_manifold_edges += u >= 3 ? 1 : 0;
     }
     model->preparation = preparation;
-    model->build_timings.total_ms = millisecondsSince(build_start);
     model->mesh = std::move(mesh);
+    if (params.orientation_face.enabled()) {
+      // The face-averaged field (orientation_field.hpp) from the Gaussian one: closest points
+      // on the exact mesh, which is this model's own unless the preparation replaced it (then
+      // a model of the kept copy, with no preparation of its own, charted like this one).
+      const auto face_start = std::chrono::steady_clock::now();
+      std::shared_ptr<const SurfaceModel> tissue;
+      if (tissue_mesh) {
+        SurfaceBuildParams exact;
+        exact.limits = params.limits;
+        exact.chart = chart_params;
+        exact.max_flipped_fraction_in_focus = 1.0;  // only its closest points are used
+        const SurfaceBuildResult built = buildSurfaceModel(std::move(*tissue_mesh), exact);
+        if (!built.ok()) {
+          result.error = "orientation_face: the exact mesh: " + built.error;
+          return result;
+        }
+        tissue = built.model;
+      }
+      model->orientation_normals =
+          faceAveragedOrientationNormals(model->mesh, model->chart, model->orientation_normals,
+                                         tissue ? *tissue : *model, params.orientation_face);
+      model->build_timings.orientation_ms += millisecondsSince(face_start);
+    }
+    model->build_timings.total_ms = millisecondsSince(build_start);
     result.model = std::move(model);
   } catch (const std::exception& error) {
     result.error =

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "control/surface/envelope_surface.hpp"
+#include "control/surface/face_footprint.hpp"
 #include "control/surface/surface_chart.hpp"
 #include "geometry/triangle_mesh.hpp"
 
@@ -92,6 +93,9 @@ struct SurfaceBuildParams {
   ChartParams chart{};
   // Gaussian sigma (m, along the surface) of the orientation normals; 0 keeps the mesh's own.
   double orientation_smoothing_m = 0.0;
+  // Enabled: the orientation normals are then the exact mesh's normal averaged over this probe
+  // face, starting from the Gaussian ones (faceAveragedOrientationNormals, orientation_field.hpp).
+  FaceFootprint orientation_face{};
   // Preparation (see the header comment); the defaults leave the mesh as it is, except that a
   // closed mesh is always refused by the chart.
   double weld_tolerance_m = 0.0;  // 0: no weld

@@ -1,12 +1,15 @@
 #include "drivers/can/shared_clock.hpp"
 
 #include <fcntl.h>
+#include <linux/futex.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
+#include <sys/syscall.h>
 #include <time.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
@@ -14,10 +17,6 @@
 namespace ius::can {
 
 namespace {
-struct Segment {
-  std::atomic<std::int64_t> now;
-  std::atomic<std::uint32_t> ready;
-};
 
 void checkName(const std::string& name) {
   if (name.empty() || name.find('/') != std::string::npos) {
@@ -62,19 +61,48 @@ SharedClock::SharedClock(const std::string& name, std::int64_t start_ns) : name_
   close(fd);
   if (mem == MAP_FAILED)
     throw std::runtime_error("shared clock '" + name + "': mmap failed: " + std::strerror(errno));
-  auto* segment = static_cast<Segment*>(mem);
+  segment_ = static_cast<Segment*>(mem);
   if (created) {
-    segment->now.store(start_ns);
-    segment->ready.store(1, std::memory_order_release);
+    segment_->now.store(start_ns);
+    segment_->ready.store(1, std::memory_order_release);
   }
-  now_ = &segment->now;
 }
 
-SharedClock::SharedClock(AttachOnly, const std::string& name, std::atomic<std::int64_t>* now)
-    : name_(name), now_(now) {}
+SharedClock::SharedClock(AttachOnly, const std::string& name, Segment* segment)
+    : name_(name), segment_(segment) {}
 
 SharedClock::~SharedClock() {
-  if (now_) munmap(now_, sizeof(Segment));
+  if (segment_) munmap(segment_, sizeof(Segment));
+}
+
+void SharedClock::set(std::int64_t now_ns) noexcept {
+  segment_->now.store(now_ns, std::memory_order_release);
+  changed();
+}
+
+void SharedClock::advance(std::int64_t delta_ns) noexcept {
+  segment_->now.fetch_add(delta_ns, std::memory_order_acq_rel);
+  changed();
+}
+
+// Sequentially consistent against waitForChange(): either the sleeper has registered (then it
+// is woken) or its futex compare sees the new count (then it does not sleep).
+void SharedClock::changed() noexcept {
+  segment_->changes.fetch_add(1, std::memory_order_seq_cst);
+  if (segment_->waiters.load(std::memory_order_seq_cst) != 0) {
+    syscall(SYS_futex, &segment_->changes, FUTEX_WAKE, INT32_MAX, nullptr, nullptr, 0);
+  }
+}
+
+void SharedClock::waitForChange(std::uint32_t seen, std::int64_t timeout_ns) const noexcept {
+  if (timeout_ns <= 0) return;
+  segment_->waiters.fetch_add(1, std::memory_order_seq_cst);
+  if (segment_->changes.load(std::memory_order_seq_cst) == seen) {
+    const timespec timeout{static_cast<time_t>(timeout_ns / 1'000'000'000),
+                           static_cast<long>(timeout_ns % 1'000'000'000)};
+    syscall(SYS_futex, &segment_->changes, FUTEX_WAIT, seen, &timeout, nullptr, 0);
+  }
+  segment_->waiters.fetch_sub(1, std::memory_order_seq_cst);
 }
 
 std::unique_ptr<SharedClock> SharedClock::tryAttach(const std::string& name) {
@@ -98,7 +126,7 @@ std::unique_ptr<SharedClock> SharedClock::tryAttach(const std::string& name) {
     munmap(mem, sizeof(Segment));
     return nullptr;  // sized, its start time not written yet
   }
-  return std::unique_ptr<SharedClock>(new SharedClock(AttachOnly{}, name, &segment->now));
+  return std::unique_ptr<SharedClock>(new SharedClock(AttachOnly{}, name, segment));
 }
 
 std::unique_ptr<SharedClock> SharedClock::openWhenReady(const std::string& name, double timeout_s,

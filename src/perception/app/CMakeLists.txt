@@ -4,7 +4,8 @@ add_executable(ius-handeye handeye_main.cpp)
 target_link_libraries(ius-handeye PRIVATE ius_perception_calib ius_camera ius_board ius_common)
 install(TARGETS ius-handeye RUNTIME DESTINATION bin COMPONENT tools)
 
-# ius-perception: the perception process (sim scan to mesh, PLY, shared-memory mesh channel).
+# ius-perception: the perception process (sim scan or, with --control-socket, the live scan
+# through ius-control; mesh to PLY and the shared-memory mesh channel).
 add_executable(ius-perception ius_perception_main.cpp)
-target_link_libraries(ius-perception PRIVATE ius_perception_pipeline ius_ipc ius_board
-                                             ius_geometry ius_common ius_startup_checks)
+target_link_libraries(ius-perception PRIVATE ius_perception_pipeline ius_perception_live ius_ipc
+                                             ius_board ius_geometry ius_common ius_startup_checks)

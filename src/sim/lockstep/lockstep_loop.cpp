@@ -30,7 +30,11 @@ LockstepLoop::LockstepLoop(Plant& plant, double rate_hz, ControllerCallback cont
 
 std::int64_t LockstepLoop::run(std::int64_t cycles,
                                const std::function<bool(const TraceRow&)>& stop) {
-  trace_.reserve(trace_.size() + static_cast<std::size_t>(std::max<std::int64_t>(cycles, 0)));
+  // Reserve only past the capacity, and at least doubling it: a caller stepping run(1) in a loop
+  // would otherwise reallocate (and copy the whole trace) on every call.
+  const std::size_t wanted =
+      trace_.size() + static_cast<std::size_t>(std::max<std::int64_t>(cycles, 0));
+  if (wanted > trace_.capacity()) trace_.reserve(std::max(wanted, 2 * trace_.capacity()));
   std::int64_t done = 0;
   for (; done < cycles; ++done) {
     const PlantState& state = plant_.state();

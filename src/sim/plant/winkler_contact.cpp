@@ -57,12 +57,13 @@ ContactWrench WinklerContact::compute(TissueSurface& surface, const Eigen::Matri
   const double k = config_.winkler_modulus_n_per_m3 * sample_area_;
   const double c = config_.damping_n_s_per_m3 * sample_area_;
   const double vs2 = config_.friction_slip_speed_m_s * config_.friction_slip_speed_m_s;
-  for (const Eigen::Vector3d& local : samples_) {
-    const Eigen::Vector3d arm = face_rotation * local;
+  for (std::size_t i = 0; i < samples_.size(); ++i) {
+    const Eigen::Vector3d arm = face_rotation * samples_[i];
     const Eigen::Vector3d p = face_origin + arm;
     double distance = 0.0;
     Eigen::Vector3d normal;
-    if (!surface.signedDistance(p, distance, normal) || distance >= 0.0) continue;
+    if (!surface.sampleSignedDistance(static_cast<int>(i), p, distance, normal) || distance >= 0.0)
+      continue;
     const double depth = -distance;
     const Eigen::Vector3d v = linear_velocity + angular_velocity.cross(arm);
     const double v_n = normal.dot(v);

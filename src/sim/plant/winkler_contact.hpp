@@ -33,7 +33,8 @@ class WinklerContact {
 
   // face_rotation / face_origin: the probe TCP frame in the world (face in its x-y plane);
   // linear_velocity of the TCP origin and angular_velocity of the probe, both in the world.
-  // Does not allocate.
+  // Queries sample i as surface.sampleSignedDistance(i, ...). Does not allocate (a surface
+  // may, on a sample's first query: MeshTissue).
   ContactWrench compute(TissueSurface& surface, const Eigen::Matrix3d& face_rotation,
                         const Eigen::Vector3d& face_origin, const Eigen::Vector3d& linear_velocity,
                         const Eigen::Vector3d& angular_velocity) const;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ultrasound/bmode/coupled_crop.hpp"
 #include "ultrasound/phantom/probe_placement.hpp"
 
 namespace ius::ultrasound {
@@ -13,31 +14,6 @@ Eigen::Isometry3d probeTImage(const board::UsProbe& probe) {
   t.translation() = probe.probe_T_image.xyz;
   return t;
 }
-
-namespace {
-
-// The image's columns that show lines [first, first + count), and the image frame moved to the
-// first of them (image x is along the aperture).
-void cropToLines(const UsImage& image, const BmodeSimulator& simulator, int first, int count,
-                 TrackedUsFrame& frame) {
-  const double lines_per_column = static_cast<double>(simulator.lines()) / image.width;
-  const int u0 = static_cast<int>(std::ceil((first + 0.5) / lines_per_column - 0.5));
-  const int u1 = static_cast<int>(std::floor((first + count - 1 + 0.5) / lines_per_column - 0.5));
-  const int width = std::max(0, u1 - u0 + 1);
-  frame.image.width = width;
-  frame.image.height = image.height;
-  frame.image.spacing_x_m = image.spacing_x_m;
-  frame.image.spacing_y_m = image.spacing_y_m;
-  frame.image.pixels.resize(static_cast<std::size_t>(width) * image.height);
-  for (int v = 0; v < image.height; ++v) {
-    for (int u = 0; u < width; ++u) {
-      frame.image.pixels[static_cast<std::size_t>(v) * width + u] = image.at(u0 + u, v);
-    }
-  }
-  frame.base_T_image = frame.base_T_image * Eigen::Translation3d(u0 * image.spacing_x_m, 0, 0);
-}
-
-}  // namespace
 
 std::vector<TrackedUsFrame> simulateRasterSweep(BmodeSimulator& simulator, const Phantom& phantom,
                                                 const board::UsProbe& probe,
@@ -60,28 +36,13 @@ std::vector<TrackedUsFrame> simulateRasterSweep(BmodeSimulator& simulator, const
       ++index;
       if (!phantom_T_probe.matrix().allFinite()) continue;  // off the dome's footprint
       simulator.couplingFromPhantom(phantom_T_probe, coupling);
-      // The widest run of fully coupled lines: lines without coupling show no tissue (black to
-      // the full depth) and would be compounded as if they imaged a dark region.
-      int best_from = 0, best_count = 0;
-      for (int i = 0; i < static_cast<int>(coupling.size());) {
-        if (coupling[i] < 1.0) {
-          ++i;
-          continue;
-        }
-        int j = i;
-        while (j < static_cast<int>(coupling.size()) && coupling[j] >= 1.0) ++j;
-        if (j - i > best_count) {
-          best_from = i;
-          best_count = j - i;
-        }
-        i = j;
-      }
-      if (best_count < spec.min_coupled_lines) continue;
+      const LineRun run = widestCoupledRun(coupling);
+      if (run.count < spec.min_coupled_lines) continue;
       simulator.render(phantom_T_probe, coupling, image, index);
       TrackedUsFrame frame;
       frame.timestamp_s = time;
       frame.base_T_image = phantom.baseTPhantom() * phantom_T_probe * probe_T_image;
-      cropToLines(image, simulator, best_from, best_count, frame);
+      cropToLines(image, simulator, run, frame);
       frames.push_back(std::move(frame));
     }
   }

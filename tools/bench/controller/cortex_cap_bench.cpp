@@ -14,6 +14,7 @@
 #include <memory>
 
 #include "bench/bench_registry.hpp"
+#include "board/board.hpp"
 #include "geometry/ply_io.hpp"
 #include "sim/procedure/coarse_scan.hpp"
 #include "sim/procedure/scan_figures.hpp"
@@ -27,6 +28,7 @@ using ius::procedure::ScanFigures;
 
 ScanFigures run(const char* name, RigOptions options) {
   options.start_height_m = 0.005;
+
   ClosedLoopRig rig(options);
   const ScanFigures f = ius::procedure::holdAndRaster(rig);
   const auto& prep = rig.surface().preparation;
@@ -60,6 +62,13 @@ IUS_BENCH(cortex_cap_closed_loop) {
   const ScanFigures dome = run("dome", dome_options);
   RigOptions cap_options = ius::procedure::cortexCapRigOptions(
       std::make_shared<const ius::geometry::TriangleMesh>(std::move(cap)));
+  // The cap keeps the Gaussian orientation field: with the sim board's face-averaged one its
+  // start (chosen on the Gaussian field) is tilted against the field and the contact trips the
+  // probe-speed watch (tests/sim/test_cortex_closed_loop.cpp). The dome and plane use the board's.
+  cap_options.adjust_board = [adjust = cap_options.adjust_board](ius::board::Board& board) {
+    adjust(board);
+    board.scan.orientation_face_length_m = 0.0;
+  };
   const ScanFigures real = run("cortex cap", cap_options);
   RigOptions coarse_options = cap_options;
   coarse_options.controller_mesh = std::make_shared<const ius::geometry::TriangleMesh>(

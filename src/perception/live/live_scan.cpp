@@ -1,0 +1,238 @@
+#include "perception/live/live_scan.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "perception/core/pose.hpp"
+#include "perception/fusion/marching_cubes.hpp"
+#include "perception/live/live_error.hpp"
+
+namespace ius::perception {
+namespace {
+
+double wallNowS() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// The obstacle the arm keeps clear of while orbiting: the fusion ROI's box above the table.
+Obstacles roiObstacles(const PlaneEstimate& plane, const TsdfRoi& roi) {
+  Obstacles o;
+  o.table_point = plane.centre;
+  o.table_normal = plane.normal;
+  for (int corner = 0; corner < 8; ++corner) {
+    const Eigen::Vector3d unit(corner & 1, (corner >> 1) & 1, (corner >> 2) & 1);
+    o.phantom_box.extend(roi.base_T_grid * Eigen::Vector3d(unit.cwiseProduct(roi.size_m)));
+  }
+  return o;
+}
+
+// Runs `step`, turning every failure into a LiveScanError of `phase`.
+template <typename Step>
+auto inPhase(const std::string& phase, Step&& step) -> decltype(step()) {
+  try {
+    return step();
+  } catch (const LiveScanError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw LiveScanError(phase, e.what());
+  }
+}
+
+std::string viewText(size_t i, size_t n) {
+  return "view " + std::to_string(i) + "/" + std::to_string(n);
+}
+
+}  // namespace
+
+Eigen::Isometry3d surveyCameraPose(const Eigen::Vector3d& target, double height_m,
+                                   double setback_m) {
+  const Eigen::Vector3d eye = target + Eigen::Vector3d(-setback_m, 0, height_m);
+  const Eigen::Vector3d z = (target - eye).normalized();
+  Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitY());
+  if (x.norm() < 1e-6) x = Eigen::Vector3d::UnitX();
+  x.normalize();
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() << x, z.cross(x), z;
+  pose.translation() = eye;
+  return pose;
+}
+
+LiveScanResult runLiveScan(const board::Board& board, const model::Model& robot, ArmMotion& arm,
+                           FrameCapture& camera, const LiveScanOptions& o,
+                           const ProgressFn& progress, const SimScene* ground_truth) {
+  if (!board.camera) throw LiveScanError("localise", "board has no sensors.camera section");
+  if (!board.markers) throw LiveScanError("localise", "board has no sensors.markers section");
+  const model::FrameIndex cam = model::frameIndex(robot, "camera");
+  if (cam < 0) throw LiveScanError("localise", "board has no robot.frames.camera");
+  const CameraIntrinsics k = intrinsicsFromBoard(*board.camera);
+  LiveScanResult result;
+  result.capture_source = camera.describe();
+  model::Data data;
+
+  // One frame at rest, its believed pose from the history at its time (nullopt: dropped).
+  auto captureAtRest = [&](std::uint64_t seed) -> std::optional<RgbdFrame> {
+    arm.dwell(o.pre_capture_dwell_s);
+    std::optional<RgbdFrame> frame = camera.capture(seed);
+    if (!frame) return std::nullopt;
+    const auto q = arm.history().jointsAt(frame->timestamp_s);
+    if (!q) return std::nullopt;
+    model::forwardKinematics(robot, data, *q);
+    frame->base_T_camera = toIsometry(model::framePose(robot, data, cam));
+    return frame;
+  };
+
+  // 1. Localise.
+  const double wall_start = wallNowS();
+  const model::JointVector posture = board.gains.nullspace.posture;
+  const IkResult survey = inPhase("localise", [&] {
+    const StateSample first = arm.waitForFirstSample();
+    result.link_start_s = first.control_s;
+    const Eigen::Vector3d guess = o.work_cell.base_T_phantom.translation();
+    const IkResult ik =
+        solveIk(robot, data, cam, surveyCameraPose(guess, o.survey_height_m, o.survey_setback_m),
+                posture, o.views.ik);
+    if (!ik.converged) {
+      std::ostringstream m;
+      m << "survey pose unreachable (IK position error " << ik.position_error_m * 1e3 << " mm)";
+      throw std::runtime_error(m.str());
+    }
+    return ik;
+  });
+  inPhase("localise", [&] {
+    result.moves.push_back(arm.moveTo(survey.q));
+    progress("localise", 40, "at the survey pose");
+    std::optional<RgbdFrame> frame;
+    for (int attempt = 0; attempt < o.survey_capture_attempts && !frame; ++attempt) {
+      frame = captureAtRest(o.seed * 1000 + static_cast<std::uint64_t>(attempt) * 100000);
+      if (!frame) ++result.frames_dropped;
+    }
+    if (!frame) throw std::runtime_error("no survey frame with a known pose");
+    progress("localise", 60, "survey frame captured");
+    const MarkerPlaneLocaliser localiser(k, markerOptionsFromBoard(*board.markers));
+    result.plane = localiser.localise(*frame);
+  });
+  if (ground_truth != nullptr) {
+    result.has_ground_truth = true;
+    result.true_centre = ground_truth->markerCentre();
+    result.true_normal = ground_truth->config().table_normal;
+    result.centre_error_m = (result.plane.centre - result.true_centre).norm();
+    result.normal_error_deg =
+        std::acos(std::min(1.0, result.plane.normal.dot(result.true_normal))) * 180.0 / M_PI;
+  }
+  result.localise_end_s = arm.history().newest()->control_s;
+  result.localise_wall_s = wallNowS() - wall_start;
+  {
+    std::ostringstream m;
+    m.precision(4);
+    m << "plane from " << result.plane.markers.size() << " markers, residual "
+      << result.plane.rms_residual_m * 1e3 << " mm";
+    progress("localise", 100, m.str());
+  }
+
+  // 2. Plan the orbit, clear of the table and of the ROI box.
+  const double wall_reconstruct = wallNowS();
+  inPhase("reconstruct", [&] {
+    std::vector<Eigen::Vector3d> corners;
+    for (const auto& m : result.plane.markers)
+      corners.insert(corners.end(), m.corners.begin(), m.corners.end());
+    RoiBounds bounds = o.roi;
+    bounds.margin_m -= board.markers->size_m;
+    result.roi = roiFromMarkerQuad(corners, result.plane.centre, result.plane.normal, bounds);
+    ViewPlanOptions view_options = o.views;
+    view_options.extra_ik_seeds.push_back(posture);
+    result.plan = planOrbit(robot, "camera", result.plane.centre, result.plane.normal,
+                            roiObstacles(result.plane, result.roi), survey.q, view_options);
+    if (result.plan.waypoints.size() < 2) {
+      throw std::runtime_error(
+          "no orbit view reachable" +
+          (result.plan.skipped.empty() ? std::string() : ": " + result.plan.skipped.front()));
+    }
+  });
+  const size_t views = result.plan.waypoints.size() - 1;
+  progress("reconstruct", 5,
+           "orbit planned: " + std::to_string(views) + " of " +
+               std::to_string(result.plan.views.size()) + " views reachable");
+
+  // 3. Move, rest, capture, fuse.
+  TsdfVolume volume(result.roi, o.tsdf);
+  for (size_t i = 1; i <= views; ++i) {
+    inPhase("reconstruct", [&] {
+      result.moves.push_back(arm.moveTo(result.plan.waypoints[i]));
+      std::optional<RgbdFrame> frame = captureAtRest(o.seed * 1000 + i);
+      if (!frame) {
+        ++result.frames_dropped;
+        return;
+      }
+      volume.integrate(*frame, k);
+      ++result.frames_fused;
+    });
+    progress("reconstruct", 5 + static_cast<int>(85 * i / views),
+             viewText(i, views) + (result.frames_dropped > 0
+                                       ? " (" + std::to_string(result.frames_dropped) + " dropped)"
+                                       : std::string()));
+  }
+  if (result.frames_fused == 0) throw LiveScanError("reconstruct", "no frame with a known pose");
+  result.reconstruct_end_s = arm.history().newest()->control_s;
+
+  inPhase("reconstruct", [&] {
+    const Mesh raw = extractSurface(volume);
+    result.raw_triangles = static_cast<int>(raw.triangles.size());
+    CleaningOptions cleaning;
+    cleaning.plane_point = result.plane.centre;
+    cleaning.plane_normal = result.plane.normal;
+    cleaning.table_band_m = o.table_band_m;
+    cleaning.triangle_budget = o.triangle_budget;
+    cleaning.min_triangle_area_m2 = minTriangleArea(o.tsdf.voxel_m);
+    result.mesh = cleanPhantomMesh(raw, cleaning, &result.cleaning);
+    result.mesh_rgb = sampleVertexColours(volume, result.mesh);
+    if (result.mesh.triangles.empty()) throw std::runtime_error("the fused mesh is empty");
+  });
+  if (ground_truth != nullptr) {
+    const Eigen::Vector3d c = result.true_centre, n = result.true_normal;
+    result.error = meshError(result.mesh, ground_truth->config().phantom,
+                             [&](const Eigen::Vector3d& p) { return (p - c).dot(n) > 0.003; });
+  }
+  result.reconstruct_wall_s = wallNowS() - wall_reconstruct;
+  progress("reconstruct", 100,
+           "mesh: " + std::to_string(result.mesh.triangles.size()) + " triangles from " +
+               std::to_string(result.frames_fused) + " frames");
+  return result;
+}
+
+std::string LiveScanResult::report() const {
+  std::ostringstream s;
+  s.precision(4);
+  s << "camera: " << capture_source << "\n";
+  s << "plane: centre [" << plane.centre.transpose() << "] m, normal [" << plane.normal.transpose()
+    << "], corner residual rms " << plane.rms_residual_m * 1e3 << " mm, markers";
+  for (const auto& m : plane.markers) s << " " << m.id;
+  s << "\n";
+  if (has_ground_truth) {
+    s << "plane vs ground truth: centre " << centre_error_m * 1e3 << " mm, normal "
+      << normal_error_deg << " deg\n";
+  }
+  const int reached = static_cast<int>(plan.waypoints.size()) - 1;
+  s << "views: " << reached << " reached, " << plan.views.size() - size_t(std::max(reached, 0))
+    << " skipped; " << frames_fused << " frames fused, " << frames_dropped
+    << " dropped (no robot-state samples within the gap)\n";
+  for (const auto& why : plan.skipped) s << "  skipped: " << why << "\n";
+  s << "moves:";
+  for (const auto& m : moves) s << " " << m.duration_s;
+  s << " s (commanded durations; survey first)\n";
+  s << "time (controller clock: simulated on the sim board): localise "
+    << localise_end_s - link_start_s << " s, reconstruct " << reconstruct_end_s - localise_end_s
+    << " s; wall: localise " << localise_wall_s << " s, reconstruct " << reconstruct_wall_s
+    << " s\n";
+  s << "mesh: " << mesh.triangles.size() << " triangles, " << mesh.vertices.size()
+    << " vertices (raw " << raw_triangles << "); " << cleaning.summary() << "\n";
+  if (has_ground_truth) {
+    s << "mesh vs ground truth: rms " << error.rms_m * 1e3 << " mm, p95 " << error.p95_m * 1e3
+      << " mm, max " << error.max_m * 1e3 << " mm, coverage(2 mm) " << error.coverage * 100
+      << " %\n";
+  }
+  return s.str();
+}
+
+}  // namespace ius::perception
