@@ -8,7 +8,7 @@ BOARD       ?= boards/sim
 JOBS        ?= $(shell nproc)
 CMAKE_GEN   ?= -G Ninja
 
-.PHONY: all build deps test test-release test-asan test-tsan fuzz bench demo format package clean
+.PHONY: all build deps test test-release test-asan test-tsan fuzz bench demo demo-core format package clean
 
 all: build
 
@@ -90,7 +90,13 @@ harness-lockstep: deps build
 bench: deps build
 	$(BUILD_DIR)/tools/bench/ius-bench --board $(BOARD)
 
+# The procedure end to end on the simulated board (`ius run`): the run folder goes to
+# runs/<date-time>/ and the last lines name the report and print the figures.
 demo: deps build
+	$(BUILD_DIR)/src/apps/run/ius run --board $(BOARD)
+
+# The control core's closed loop in process and the hold/contact pair as processes (ius-demo).
+demo-core: deps build
 	$(BUILD_DIR)/tools/demo/ius-demo --board $(BOARD)
 
 format:

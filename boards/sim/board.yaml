@@ -88,8 +88,9 @@ scan:                           # how a mesh becomes the scanning surface; rho_d
   rotation: {velocity: 0.5, acceleration: 1.0, jerk: 10.0}    # psi: rad/s, rad/s^2, rad/s^3
   # The procedure's scan (ius run): the region on the chart (the chart origin is the mesh's top,
   # s1 along base x), covered by lines along s2 (the probe's 38 mm array across them) at 10 mm/s:
-  # 66 x 90 mm over the phantom's inclusions, two lines 33 mm apart (10 % overlap).
-  pattern: {region: "rect:-0.033,-0.045,0.033,0.045", kind: coverage, overlap: 0.1, speed_m_s: 0.01,
+  # 66 x 90 mm over the phantom's inclusions, three lines 22 mm apart: 40 % overlap, as a flat 38 mm
+  # array couples over only its middle on the curved dome.
+  pattern: {region: "rect:-0.033,-0.045,0.033,0.045", kind: coverage, overlap: 0.4, speed_m_s: 0.01,
             approach_height_m: 0.004, retract_height_m: 0.02, press_m: 0.0015}
 
 buses:

@@ -78,3 +78,14 @@ if(TARGET ius-sim AND TARGET ius-control)
                                                    IUS_CONTROL_BIN="$<TARGET_FILE:ius-control>")
   add_dependencies(test_sim_gate ius-sim ius-control)
 endif()
+
+# Issue 13: `ius run` end to end as processes, with an OpenIGTLink client on loopback.
+if(TARGET ius AND TARGET ius-sim AND TARGET ius-control AND TARGET ius-perception)
+  ius_add_test(test_ius_run
+    SOURCES test_ius_run.cpp
+    LIBS ius_run_procedure ius_orchestrator
+    LABELS integration multiprocess)
+  target_compile_definitions(test_ius_run PRIVATE IUS_RUN_BIN="$<TARGET_FILE:ius>"
+                                                  IUS_SIM_BOARD="${PROJECT_SOURCE_DIR}/boards/sim")
+  add_dependencies(test_ius_run ius ius-sim ius-control ius-perception)
+endif()

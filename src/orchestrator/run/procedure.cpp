@@ -599,6 +599,18 @@ void Procedure::finishFigures() {
   record_.setFigure({"demo_inclusion_centroid_error_mm_max", compounded.centroid_error_max_m * 1e3,
                      "mm", "<=", kInclusionBoundMm});
   record_.setFigure({"demo_us_frames", static_cast<double>(compounded.frames), "count", "", 0.0});
+  for (const ultrasound::InclusionScore& score : compounded.inclusions.inclusions) {
+    if (score.true_voxels == 0) continue;
+    char line[256];
+    std::snprintf(line, sizeof(line),
+                  "inclusion %s: %.1f mm across, %.0f %% observed, %s, centroid error %.2f mm, "
+                  "Dice %.2f",
+                  us_->phantom().inclusion(score.inclusion).name.c_str(),
+                  score.equivalent_diameter_m * 1e3, score.observed_fraction * 100.0,
+                  score.found ? (score.dark ? "found (dark)" : "found") : "NOT found",
+                  score.centroid_error_m * 1e3, score.dice);
+    progress_.note(line);
+  }
 }
 
 void Procedure::writeReport() {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -132,6 +133,19 @@ RunRecord readRunJson(const std::filesystem::path& path) {
       phase.wall_s = numberOr(p, "wall_s", NAN);
       phase.message = p.value("message", std::string());
       record.phases.push_back(phase);
+    }
+    for (const auto& f : j.value("figures", nlohmann::json::array())) {
+      FigureRecord figure;
+      figure.name = f.at("name").get<std::string>();
+      figure.value = numberOr(f, "value", NAN);
+      figure.unit = f.value("unit", std::string());
+      // The bound as written: "<= 0.5", ">= 90" or "" (reported only).
+      const std::string bound = f.value("bound", std::string());
+      if (bound.size() > 3 && (bound.rfind("<=", 0) == 0 || bound.rfind(">=", 0) == 0)) {
+        figure.relation = bound.substr(0, 2);
+        figure.bound = std::strtod(bound.c_str() + 2, nullptr);
+      }
+      record.figures.push_back(figure);
     }
     for (const auto& v : j.value("region", nlohmann::json::array()))
       record.region.emplace_back(v.at(0).get<double>(), v.at(1).get<double>());

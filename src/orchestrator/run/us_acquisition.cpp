@@ -1,5 +1,6 @@
 #include "orchestrator/run/us_acquisition.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
@@ -46,8 +47,11 @@ double UsAcquisition::acquire(const Eigen::Isometry3d& base_T_probe, double t_s,
   simulator_.couplingFromPhantom(phantom_T_probe, coupling_);
   const int index = next_index_++;
   simulator_.render(phantom_T_probe, coupling_, image_, static_cast<std::uint64_t>(index));
+  // The contact measure decides image-guided contact only: in the scan it is not computed.
   const double quality =
-      ultrasound::centralEchoFraction(image_, board_.ultrasound->confidence.central_fraction);
+      stage == "contact"
+          ? ultrasound::centralEchoFraction(image_, board_.ultrasound->confidence.central_fraction)
+          : NAN;
   const Eigen::Isometry3d base_T_image = base_T_probe * probe_T_image_;
   if (sink_) sink_(image_, base_T_image, base_T_probe, t_s);
 

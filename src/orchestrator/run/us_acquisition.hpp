@@ -53,7 +53,8 @@ class UsAcquisition {
                                        const Eigen::Isometry3d& base_T_probe, double t_s)>;
   void setFrameSink(FrameSink sink) { sink_ = std::move(sink); }
 
-  // One frame with the probe at base_T_probe at t_s; returns its contact quality.
+  // One frame with the probe at base_T_probe at t_s; returns its contact quality (the central
+  // echo fraction) in the contact stage, NaN in the others.
   double acquire(const Eigen::Isometry3d& base_T_probe, double t_s, const std::string& stage,
                  double force_n, const std::array<double, 6>& wrench,
                  const std::array<double, 4>& rho, bool save_thumbnail, bool record);

@@ -8,6 +8,8 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "geometry/taubin_smoothing.hpp"
+
 namespace ius::perception {
 namespace {
 
@@ -291,6 +293,13 @@ Mesh cleanPhantomMesh(const Mesh& raw, const CleaningOptions& o, CleaningReport*
     r.cluster_cell_m = cell;
     r.repaired_triangles += removed;
     mesh = std::move(decimated);
+  }
+  if (o.smoothing_iterations > 0) {
+    geometry::TaubinParams smoothing;
+    smoothing.iterations = o.smoothing_iterations;
+    geometry::taubinSmooth(mesh, smoothing);
+    // Moving vertices can flatten a sliver below the gate's area floor: repaired as above.
+    r.repaired_triangles += repairForGate(mesh, o.min_triangle_area_m2);
   }
   r.output_triangles = static_cast<int>(mesh.triangles.size());
   if (report) *report = r;

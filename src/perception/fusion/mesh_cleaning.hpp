@@ -21,6 +21,9 @@ struct CleaningOptions {
   int triangle_budget = 100000;
   bool drop_table = true;               // false: no plane cut (a scene without a table)
   double min_triangle_area_m2 = 1e-13;  // marching cubes' floor at 1 mm (minTriangleArea)
+  // Taubin lambda|mu iterations over the cleaned mesh (geometry/taubin_smoothing.hpp): the
+  // fusion's facet noise off, the tissue's shape kept. 0: none.
+  int smoothing_iterations = 8;
 };
 
 struct CleaningReport {
