@@ -67,7 +67,8 @@ limits:
   stop1_duration_s: 0.3
 
 scan:                           # how a mesh becomes the scanning surface; rho_d limits
-  orientation_smoothing_m: 0.006  # normals averaged over ~half the 12 mm probe face width
+  orientation_smoothing_m: 0.010  # normals averaged over ~the 12 x 40 mm probe face (6 mm: 4.0 deg
+                                  # RMS against the face-averaged truth in ius run, 10 mm: 2.7)
   chart_focus_radius_m: 0.04      # undistorted chart within 4 cm of the scan centre
   chart_s1_direction: [1, 0, 0]   # s1 along the base x axis (projected on the surface)
   weld_tolerance_m: 1.0e-5        # ingest welds vertices closer than this (an unwelded STL)
@@ -88,9 +89,9 @@ scan:                           # how a mesh becomes the scanning surface; rho_d
   rotation: {velocity: 0.5, acceleration: 1.0, jerk: 10.0}    # psi: rad/s, rad/s^2, rad/s^3
   # The procedure's scan (ius run): the region on the chart (the chart origin is the mesh's top,
   # s1 along base x), covered by lines along s2 (the probe's 38 mm array across them) at 10 mm/s:
-  # 66 x 90 mm over the phantom's inclusions, three lines 22 mm apart: 40 % overlap, as a flat 38 mm
-  # array couples over only its middle on the curved dome.
-  pattern: {region: "rect:-0.033,-0.045,0.033,0.045", kind: coverage, overlap: 0.4, speed_m_s: 0.01,
+  # 66 x 90 mm over the phantom's inclusions (the mesh top is 4 mm off their centre), three lines
+  # 22 mm apart: 40 % overlap, as a flat 38 mm array couples over only its middle on the dome.
+  pattern: {region: "rect:-0.030,-0.045,0.036,0.045", kind: coverage, overlap: 0.4, speed_m_s: 0.01,
             approach_height_m: 0.004, retract_height_m: 0.02, press_m: 0.0015}
 
 buses:

@@ -60,7 +60,7 @@ TEST_CASE("the sim board loads with every section", "[board]") {
   REQUIRE(board.camera.has_value());
   REQUIRE(board.markers.has_value());
   CHECK(board.markers->ids.size() == 4);
-  CHECK(board.scan.orientation_smoothing_m == 0.006);
+  CHECK(board.scan.orientation_smoothing_m == 0.010);
   CHECK(board.scan.tangent.velocity == 0.01);
   CHECK(board.gains.surface.orientation_jacobian == board::OrientationJacobian::kDecoupled);
   CHECK(board.gains.friction_compensation.fraction == 0.8);

@@ -663,6 +663,7 @@ int Procedure::run() {
     std::erase_if(record_.phases, [&](const PhaseRecord& p) {
       const bool of_perception =
           p.name == "localise" || p.name == "reconstruct" || p.name == "publish";
+      // A scan group's own phases (load_mesh included) are replaced; perception's stay.
       return p.name == "reset" || (perception && of_perception) || (scanning && !of_perception);
     });
     record_.figures.clear();
@@ -684,7 +685,7 @@ int Procedure::run() {
     runPerception();
     ok = record_.phase("publish") && record_.phase("publish")->status == PhaseStatus::kOk;
   } else if (ok) {
-    ok = phase("publish", [&] { return publishFolderMesh(); });
+    ok = phase("load_mesh", [&] { return publishFolderMesh(); });
   }
   if (ok && !scanning) ok = phase("park", [&] { return park(); });
   for (const auto& [name, body] : std::vector<std::pair<std::string, std::function<std::string()>>>{
