@@ -19,6 +19,7 @@ function(ius_add_cli_check target)
   endif()
 endfunction()
 ius_add_cli_check(ius-mesh-load --scale:abc --duration:x)
+ius_add_cli_check(ius run:--views:abc run:--phase:bogus run:--overlap:2 run:--region)
 ius_add_cli_check(ius-perception --views:abc --voxel-mm:1mm --budget:-5 --board)
 ius_add_cli_check(ius-handeye --poses:abc --seed:x --method:bogus --grid:5by4
                   --mount-error:1,2,3)
