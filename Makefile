@@ -48,7 +48,7 @@ test-asan: $(ASAN_DIR)/build.ninja
 # logger, cycle trigger, command parser), the command socket and mesh ingest (in-process and in
 # ius-control). Only those test folders are configured and only their targets built.
 TSAN_TESTS = test_ipc test_runtime test_command_socket test_mesh_distance test_mesh_ingest test_igtl_server \
-             test_mesh_ingest_process
+             test_mesh_ingest_process test_telemetry_writer test_shared_clock_trigger_futex
 $(TSAN_DIR)/build.ninja:
 	cmake -S . -B $(TSAN_DIR) $(CMAKE_GEN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DIUS_TSAN=ON -DIUS_BUILD_TOOLS=OFF \
 	  -DIUS_ONLY_TESTS="ipc;runtime;apps" \
