@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Writes a synthetic but realistic `ius run` folder (the layout of docs/run-folder.md,
-/work/notes/run_folder13.md) for the report's test and for looking at the report without a run.
+docs/run-folder.md) for the report's test and for looking at the report without a run.
 
   make_sample_run.py OUT_DIR [--seed N] [--without us,coverage,telemetry,...]
                              [--fail-phase NAME] [--board-dir DIR]

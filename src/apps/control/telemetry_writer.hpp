@@ -1,7 +1,7 @@
 #pragma once
 // ius-control's telemetry (`--telemetry DIR`): DIR/telemetry.csv, one row per N control cycles,
 // and DIR/safety_events.csv, one row per safety-monitor event, in the columns of the run
-// folder's contract (/work/notes/run_folder13.md, docs of `ius run`).
+// folder's contract (docs/run-folder.md).
 //
 // The RT loop fills fixed-size rows and pushes them into preallocated lock-free SPSC rings
 // (push*() never allocate, lock, block or throw); a non-RT writer thread formats them and

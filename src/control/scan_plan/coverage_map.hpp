@@ -13,7 +13,7 @@
 //
 // Grid: cell (column i, row j) has its centre at origin + ((i + 0.5), (j + 0.5)) * cell_m, origin
 // = the region's bounding box minimum; row 0 = smallest s2, column 0 = smallest s1. Files as
-// /work/notes/run_folder13.md: coverage.pgm (P5, 0 outside, 128 in the region not swept, 255
+// docs/run-folder.md: coverage.pgm (P5, 0 outside, 128 in the region not swept, 255
 // swept, row 0 first) and coverage.json. Not RT (allocates).
 #include <cstdint>
 #include <string>

@@ -8,7 +8,7 @@
 //                  [--mesh-shm NAME] [--no-publish] [--once] [--no-carve] [--max-depth-m 0.8]
 // moves the arm through ius-control's command socket (move_joints, timed within its move check),
 // takes each frame's pose from the robot-state channel at the frame's time, and writes
-// DIR/mesh.ply, DIR/plane.json and DIR/perception.txt (/work/notes/run_folder13.md). Frames are
+// DIR/mesh.ply, DIR/plane.json and DIR/perception.txt (docs/run-folder.md). Frames are
 // rendered (camera source sim: at the robot-state pose) or captured (v4l2). --sim-gate: time
 // passes only through the simulator's gate (deterministic for a seed). stdout carries
 // `progress <phase> <pct> <text>` lines (phase: localise, reconstruct, publish) as each step

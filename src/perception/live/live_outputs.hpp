@@ -1,5 +1,5 @@
 #pragma once
-// What a live scan leaves in the run folder (/work/notes/run_folder13.md):
+// What a live scan leaves in the run folder (docs/run-folder.md):
 //   mesh.ply        the fused mesh, base frame, m (coloured when the camera gave colour);
 //   plane.json      {"centre": [x,y,z], "normal": [x,y,z], "markers_used": [ids],
 //                    "residual_m": r, "centre_error_m": e, "normal_error_deg": e}, the two
