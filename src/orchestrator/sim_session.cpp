@@ -249,6 +249,15 @@ std::optional<ipc::RobotStateSample> SimSession::robotState() const {
   return reader.latest();
 }
 
+void SimSession::collectOutputs(SessionOutcome& outcome) const {
+  outcome.wall_s = wallNowS() - start_wall_s_;
+  outcome.sim = Figures::parse(slurp(scratch_.path("sim.out")), "ius-sim stdout");
+  outcome.control_stdout = slurp(scratch_.path("control.out"));
+  outcome.control = Figures::parse(outcome.control_stdout, "ius-control stdout");
+  outcome.sim_stderr = slurp(scratch_.path("sim.err"));
+  outcome.control_stderr = slurp(scratch_.path("control.err"));
+}
+
 SessionOutcome SimSession::finish(double timeout_s) {
   if (gate_) return finishGated(timeout_s);
   SessionOutcome outcome;
@@ -266,12 +275,7 @@ SessionOutcome SimSession::finish(double timeout_s) {
   const auto sim_exit = sim_.wait(timeout_s);
   if (!sim_exit) sim_.kill();
   outcome.sim_exit = sim_exit.value_or(-1);
-  outcome.wall_s = wallNowS() - start_wall_s_;
-  outcome.sim = Figures::parse(slurp(scratch_.path("sim.out")), "ius-sim stdout");
-  outcome.control_stdout = slurp(scratch_.path("control.out"));
-  outcome.control = Figures::parse(outcome.control_stdout, "ius-control stdout");
-  outcome.sim_stderr = slurp(scratch_.path("sim.err"));
-  outcome.control_stderr = slurp(scratch_.path("control.err"));
+  collectOutputs(outcome);
   return outcome;
 }
 
@@ -305,12 +309,7 @@ SessionOutcome SimSession::finishGated(double timeout_s) {
   outcome.control_exit = control_.stop(30.0);
   // Without its controller ius-sim would wait for it, then run on alone: end it now.
   outcome.sim_exit = sim_.stop(std::min(timeout_s, 30.0));
-  outcome.wall_s = wallNowS() - start_wall_s_;
-  outcome.sim = Figures::parse(slurp(scratch_.path("sim.out")), "ius-sim stdout");
-  outcome.control_stdout = slurp(scratch_.path("control.out"));
-  outcome.control = Figures::parse(outcome.control_stdout, "ius-control stdout");
-  outcome.sim_stderr = slurp(scratch_.path("sim.err"));
-  outcome.control_stderr = slurp(scratch_.path("control.err"));
+  collectOutputs(outcome);
   return outcome;
 }
 

@@ -111,6 +111,8 @@ class SimSession {
   // Throws naming the binary, its exit code and its stderr if either process has ended.
   void checkRunning(const std::string& context);
   void startControl();
+  // Both processes have ended: their exit-independent outputs and figures, and the wall time.
+  void collectOutputs(SessionOutcome& outcome) const;
   SessionOutcome finishGated(double timeout_s);
 
   ScratchSpace scratch_;  // first member: removed last, after the processes are gone

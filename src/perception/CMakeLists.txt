@@ -24,7 +24,7 @@ ius_add_library(ius_perception_calib
 
 # The sim scan procedure ius-perception runs: survey, localise, plan, capture, fuse, clean.
 ius_add_library(ius_perception_pipeline
-  SOURCES pipeline/sim_scan.cpp
+  SOURCES pipeline/sim_scan.cpp pipeline/scan_setup.cpp
   PUBLIC_LIBS ius_perception_views ius_board)
 
 # The procedure on a live arm through ius-control (ius-perception --control-socket).

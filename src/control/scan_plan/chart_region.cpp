@@ -6,24 +6,15 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include "control/scan_plan/planar_geometry.hpp"
 
 namespace ius::scan_plan {
 namespace {
 
 using Vector2 = Eigen::Vector2d;
 
-std::string number(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.6g", value);
-  return text;
-}
-
 std::string point(const Vector2& p) {
-  return "(" + number(p.x()) + ", " + number(p.y()) + ")";
-}
-
-double cross(const Vector2& a, const Vector2& b) {
-  return a.x() * b.y() - a.y() * b.x();
+  return "(" + formatNumber(p.x()) + ", " + formatNumber(p.y()) + ")";
 }
 
 // Orientation of c relative to a->b: +1 left, -1 right, 0 on the line (relative tolerance).
@@ -91,12 +82,12 @@ std::string_view trim(std::string_view text) {
 
 ChartRegion ChartRegion::rectangle(double s1_min, double s2_min, double s1_max, double s2_max) {
   if (!(s1_max > s1_min)) {
-    throw ChartRegionError("region: s1_max = " + number(s1_max) +
-                           " must be > s1_min = " + number(s1_min));
+    throw ChartRegionError("region: s1_max = " + formatNumber(s1_max) +
+                           " must be > s1_min = " + formatNumber(s1_min));
   }
   if (!(s2_max > s2_min)) {
-    throw ChartRegionError("region: s2_max = " + number(s2_max) +
-                           " must be > s2_min = " + number(s2_min));
+    throw ChartRegionError("region: s2_max = " + formatNumber(s2_max) +
+                           " must be > s2_min = " + formatNumber(s2_min));
   }
   return fromPolygon({Vector2(s1_min, s2_min), Vector2(s1_max, s2_min), Vector2(s1_max, s2_max),
                       Vector2(s1_min, s2_max)});
@@ -119,10 +110,12 @@ void ChartRegion::validate() const {
       const double value = polygon[i][axis];
       const std::string field =
           "region: vertex " + std::to_string(i) + (axis == 0 ? " s1" : " s2") + " = ";
-      if (!std::isfinite(value)) throw ChartRegionError(field + number(value) + " is not finite");
+      if (!std::isfinite(value))
+        throw ChartRegionError(field + formatNumber(value) + " is not finite");
       if (std::abs(value) > kChartExtentMaxM) {
-        throw ChartRegionError(field + number(value) + " is outside [" + number(-kChartExtentMaxM) +
-                               ", " + number(kChartExtentMaxM) + "] m");
+        throw ChartRegionError(field + formatNumber(value) + " is outside [" +
+                               formatNumber(-kChartExtentMaxM) + ", " +
+                               formatNumber(kChartExtentMaxM) + "] m");
       }
     }
   }
@@ -158,7 +151,7 @@ void ChartRegion::validate() const {
   }
   const double a = area();
   if (!(a > 1e-12)) {
-    throw ChartRegionError("region: area = " + number(a) + " m^2, expected > 0");
+    throw ChartRegionError("region: area = " + formatNumber(a) + " m^2, expected > 0");
   }
 }
 

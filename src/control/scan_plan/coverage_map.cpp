@@ -5,15 +5,12 @@
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
+#include "control/scan_plan/planar_geometry.hpp"
 
 namespace ius::scan_plan {
 namespace {
 
 using Vector2 = Eigen::Vector2d;
-
-double cross(const Vector2& a, const Vector2& b) {
-  return a.x() * b.y() - a.y() * b.x();
-}
 
 std::vector<Vector2> rectangleCorners(const Vector2& centre, double half_width, double half_length,
                                       double yaw) {
@@ -23,25 +20,6 @@ std::vector<Vector2> rectangleCorners(const Vector2& centre, double half_width, 
           centre - half_width * lateral + half_length * elevation,
           centre - half_width * lateral - half_length * elevation,
           centre + half_width * lateral - half_length * elevation};
-}
-
-// Counter-clockwise convex hull (monotone chain).
-std::vector<Vector2> convexHull(std::vector<Vector2> points) {
-  std::sort(points.begin(), points.end(), [](const Vector2& a, const Vector2& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
-  std::vector<Vector2> hull(2 * points.size());
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    while (k >= 2 && cross(hull[k - 1] - hull[k - 2], points[i] - hull[k - 2]) <= 0.0) --k;
-    hull[k++] = points[i];
-  }
-  for (std::size_t i = points.size() - 1, lower = k + 1; i-- > 0;) {
-    while (k >= lower && cross(hull[k - 1] - hull[k - 2], points[i] - hull[k - 2]) <= 0.0) --k;
-    hull[k++] = points[i];
-  }
-  hull.resize(k > 1 ? k - 1 : k);
-  return hull;
 }
 
 }  // namespace

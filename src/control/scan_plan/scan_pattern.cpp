@@ -4,39 +4,12 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include "control/scan_plan/planar_geometry.hpp"
 
 namespace ius::scan_plan {
 namespace {
 
 using Vector2 = Eigen::Vector2d;
-
-std::string number(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.6g", value);
-  return text;
-}
-
-double cross(const Vector2& a, const Vector2& b) {
-  return a.x() * b.y() - a.y() * b.x();
-}
-
-std::vector<Vector2> convexHull(std::vector<Vector2> points) {
-  std::sort(points.begin(), points.end(), [](const Vector2& a, const Vector2& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
-  std::vector<Vector2> hull(2 * points.size());
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    while (k >= 2 && cross(hull[k - 1] - hull[k - 2], points[i] - hull[k - 2]) <= 0.0) --k;
-    hull[k++] = points[i];
-  }
-  for (std::size_t i = points.size() - 1, lower = k + 1; i-- > 0;) {
-    while (k >= lower && cross(hull[k - 1] - hull[k - 2], points[i] - hull[k - 2]) <= 0.0) --k;
-    hull[k++] = points[i];
-  }
-  hull.resize(k - 1);
-  return hull;
-}
 
 // The pattern's frame: a = along the lines, c = across (to the left).
 struct Frame {
@@ -164,7 +137,7 @@ void finish(ScanPattern& pattern) {
     for (int axis = 0; axis < 2; ++axis) {
       if (!(std::abs(p[axis]) <= kChartExtentMaxM)) {
         throw PatternSpecError("scan pattern: waypoint " + std::to_string(i) +
-                               (axis == 0 ? " s1" : " s2") + " = " + number(p[axis]) +
+                               (axis == 0 ? " s1" : " s2") + " = " + formatNumber(p[axis]) +
                                " is outside [-0.3, 0.3] m: move the region in or turn the lines");
       }
     }
@@ -182,7 +155,7 @@ PatternSpec patternSpecFromBoard(const board::Board& board) {
 
 void validate(const PatternSpec& spec) {
   const auto fail = [](const std::string& field, double value, const std::string& why) {
-    throw PatternSpecError("scan pattern: " + field + " = " + number(value) + " " + why);
+    throw PatternSpecError("scan pattern: " + field + " = " + formatNumber(value) + " " + why);
   };
   if (!std::isfinite(spec.aperture_m) || !(spec.aperture_m > 0.0)) {
     fail("aperture_m", spec.aperture_m, "must be finite and > 0 m");
@@ -248,7 +221,7 @@ ScanPattern planRaster(const ChartRegion& region, const PatternSpec& spec) {
   c_lo += spec.margin_m;
   c_hi -= spec.margin_m;
   if (!(a_hi > a_lo) || !(c_hi >= c_lo)) {
-    throw PatternSpecError("scan pattern: margin_m = " + number(spec.margin_m) +
+    throw PatternSpecError("scan pattern: margin_m = " + formatNumber(spec.margin_m) +
                            " leaves nothing of the region's bounding box");
   }
   const int n = std::max(1, static_cast<int>(std::ceil((c_hi - c_lo) / spacing - 1e-9)));
@@ -287,7 +260,8 @@ ScanPattern planCoverage(const ChartRegion& region, const PatternSpec& spec, dou
   const double spacing = lineSpacing(spec);
   region.validate();
   if (!std::isfinite(direction)) {
-    throw PatternSpecError("scan pattern: direction_rad = " + number(direction) + " is not finite");
+    throw PatternSpecError("scan pattern: direction_rad = " + formatNumber(direction) +
+                           " is not finite");
   }
   const Frame frame(direction);
   std::vector<Vector2> local;
@@ -300,7 +274,7 @@ ScanPattern planCoverage(const ChartRegion& region, const PatternSpec& spec, dou
   c_lo += spec.margin_m;
   c_hi -= spec.margin_m;
   if (!(c_hi > c_lo)) {
-    throw PatternSpecError("scan pattern: margin_m = " + number(spec.margin_m) +
+    throw PatternSpecError("scan pattern: margin_m = " + formatNumber(spec.margin_m) +
                            " leaves nothing of the region across the lines");
   }
   double actual = spacing;

@@ -8,24 +8,13 @@
 #include "perception/core/pose.hpp"
 #include "perception/fusion/marching_cubes.hpp"
 #include "perception/live/live_error.hpp"
+#include "perception/pipeline/scan_setup.hpp"
 
 namespace ius::perception {
 namespace {
 
 double wallNowS() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
-// The obstacle the arm keeps clear of while orbiting: the fusion ROI's box above the table.
-Obstacles roiObstacles(const PlaneEstimate& plane, const TsdfRoi& roi) {
-  Obstacles o;
-  o.table_point = plane.centre;
-  o.table_normal = plane.normal;
-  for (int corner = 0; corner < 8; ++corner) {
-    const Eigen::Vector3d unit(corner & 1, (corner >> 1) & 1, (corner >> 2) & 1);
-    o.phantom_box.extend(roi.base_T_grid * Eigen::Vector3d(unit.cwiseProduct(roi.size_m)));
-  }
-  return o;
 }
 
 // Runs `step`, turning every failure into a LiveScanError of `phase`.
@@ -45,19 +34,6 @@ std::string viewText(size_t i, size_t n) {
 }
 
 }  // namespace
-
-Eigen::Isometry3d surveyCameraPose(const Eigen::Vector3d& target, double height_m,
-                                   double setback_m) {
-  const Eigen::Vector3d eye = target + Eigen::Vector3d(-setback_m, 0, height_m);
-  const Eigen::Vector3d z = (target - eye).normalized();
-  Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitY());
-  if (x.norm() < 1e-6) x = Eigen::Vector3d::UnitX();
-  x.normalize();
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-  pose.linear() << x, z.cross(x), z;
-  pose.translation() = eye;
-  return pose;
-}
 
 LiveScanResult runLiveScan(const board::Board& board, const model::Model& robot, ArmMotion& arm,
                            FrameCapture& camera, const LiveScanOptions& o,
@@ -134,12 +110,7 @@ LiveScanResult runLiveScan(const board::Board& board, const model::Model& robot,
   // 2. Plan the orbit, clear of the table and of the ROI box.
   const double wall_reconstruct = wallNowS();
   inPhase("reconstruct", [&] {
-    std::vector<Eigen::Vector3d> corners;
-    for (const auto& m : result.plane.markers)
-      corners.insert(corners.end(), m.corners.begin(), m.corners.end());
-    RoiBounds bounds = o.roi;
-    bounds.margin_m -= board.markers->size_m;
-    result.roi = roiFromMarkerQuad(corners, result.plane.centre, result.plane.normal, bounds);
+    result.roi = fusionRoiFromMarkers(result.plane, board.markers->size_m, o.roi);
     ViewPlanOptions view_options = o.views;
     view_options.extra_ik_seeds.push_back(posture);
     result.plan = planOrbit(robot, "camera", result.plane.centre, result.plane.normal,

@@ -7,35 +7,11 @@
 #include "control/model/model_builder.hpp"
 #include "perception/core/pose.hpp"
 #include "perception/fusion/marching_cubes.hpp"
+#include "perception/pipeline/scan_setup.hpp"
 #include "perception/scene/rgbd_renderer.hpp"
 
 namespace ius::perception {
-namespace {
-
-Eigen::Isometry3d lookDown(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
-  const Eigen::Vector3d z = (target - eye).normalized();
-  Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitY());
-  if (x.norm() < 1e-6) x = Eigen::Vector3d::UnitX();
-  x.normalize();
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-  pose.linear() << x, z.cross(x), z;
-  pose.translation() = eye;
-  return pose;
-}
-
-// The obstacle the arm keeps clear of: the fusion ROI's box (the phantom lies inside it).
-Obstacles obstaclesFrom(const PlaneEstimate& plane, const TsdfRoi& roi) {
-  Obstacles o;
-  o.table_point = plane.centre;
-  o.table_normal = plane.normal;
-  for (int corner = 0; corner < 8; ++corner) {
-    const Eigen::Vector3d unit(corner & 1, (corner >> 1) & 1, (corner >> 2) & 1);
-    o.phantom_box.extend(roi.base_T_grid * Eigen::Vector3d(unit.cwiseProduct(roi.size_m)));
-  }
-  return o;
-}
-
-}  // namespace
+namespace {}  // namespace
 
 SimScanResult runSimScan(const board::Board& board, const SimScanOptions& o) {
   if (!board.camera) throw std::invalid_argument("board has no sensors.camera section");
@@ -63,9 +39,10 @@ SimScanResult runSimScan(const board::Board& board, const SimScanOptions& o) {
 
   // 1. Survey and localisation.
   const Eigen::Vector3d guess = o.work_cell.base_T_phantom.translation();
-  const Eigen::Vector3d eye = guess + Eigen::Vector3d(-o.survey_setback_m, 0, o.survey_height_m);
   const model::JointVector posture = board.gains.nullspace.posture;
-  const IkResult survey = solveIk(robot, data, cam, lookDown(eye, guess), posture, o.views.ik);
+  const IkResult survey =
+      solveIk(robot, data, cam, surveyCameraPose(guess, o.survey_height_m, o.survey_setback_m),
+              posture, o.views.ik);
   if (!survey.converged) {
     std::ostringstream m;
     m << "survey pose unreachable (IK position error " << survey.position_error_m * 1e3 << " mm)";
@@ -78,18 +55,13 @@ SimScanResult runSimScan(const board::Board& board, const SimScanOptions& o) {
       std::acos(std::min(1.0, result.plane.normal.dot(result.true_normal))) * 180.0 / M_PI;
 
   // 2. The fusion ROI: the marker quad shrunk to the markers' inner edges.
-  std::vector<Eigen::Vector3d> corners;
-  for (const auto& m : result.plane.markers)
-    corners.insert(corners.end(), m.corners.begin(), m.corners.end());
-  RoiBounds bounds = o.roi;
-  bounds.margin_m -= board.markers->size_m;
-  result.roi = roiFromMarkerQuad(corners, result.plane.centre, result.plane.normal, bounds);
+  result.roi = fusionRoiFromMarkers(result.plane, board.markers->size_m, o.roi);
 
   // 3. Views, clear of the table and of the ROI box.
   ViewPlanOptions view_options = o.views;
   view_options.extra_ik_seeds.push_back(posture);
   result.plan = planOrbit(robot, "camera", result.plane.centre, result.plane.normal,
-                          obstaclesFrom(result.plane, result.roi), survey.q, view_options);
+                          roiObstacles(result.plane, result.roi), survey.q, view_options);
   if (result.plan.waypoints.size() < 2) {
     throw std::runtime_error("no orbit view reachable: " +
                              (result.plan.skipped.empty() ? "" : result.plan.skipped.front()));
