@@ -270,8 +270,11 @@ SessionOutcome SimSession::finish(double timeout_s) {
       // A process ended early: collect what there is.
     }
   }
-  stopKeepalive();
+  // The supervisor stays alive until ius-control has ended: a heartbeat that stopped before the
+  // SIGTERM was handled would age past limits.input_age.command_s during the category-1 stop at
+  // a few times real time, and trip a command-age stop on top of the operator's.
   outcome.control_exit = control_.stop(30.0);
+  stopKeepalive();
   const auto sim_exit = sim_.wait(timeout_s);
   if (!sim_exit) sim_.kill();
   outcome.sim_exit = sim_exit.value_or(-1);
