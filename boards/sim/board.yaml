@@ -26,7 +26,7 @@ control:
 
 gains:
   surface:
-    stiffness: [800, 800, 600, 30, 30, 10]   # s1, s2, d (N/m); eps (Nm/rad)
+    stiffness: [800, 800, 1500, 120, 120, 10]   # s1, s2, d (N/m); eps (Nm/rad)
     damping_ratio: 0.8
   joint:
     stiffness: [600, 600, 600, 600, 250, 150, 50]
@@ -57,6 +57,12 @@ limits:
     contact_limit_n: 3.0
     total_limit_n: 5.0
   probe_speed_max_m_s: 0.05
+  # Away from the phantom the probe may move faster (speed and separation, ISO 10218-1's reduced
+  # speed 0.25 m/s as the ceiling): the box holds the dome (phantom.yaml: 160 x 130 x 60 mm at
+  # x = 0.5 m) with 10 mm to spare; within clearance_m of it the 0.05 m/s above holds. A
+  # category-1 stop at the edge at 0.15 m/s ends within 0.15 x 0.3 = 45 mm < 50 mm.
+  free_space: {probe_speed_max_m_s: 0.15, tissue_box: {min: [0.41, -0.075, 0.0], max: [0.59, 0.075, 0.07]},
+               clearance_m: 0.05}
   workspace: {min: [-0.2, -0.8, 0.0], max: [1.0, 0.8, 1.3]}
   keep_out_plane: {point: [0, 0, 0], normal: [0, 0, 1], margin_m: 0.01}   # the table top
   penetration_max_m: 0.012
@@ -67,7 +73,7 @@ limits:
   stop1_duration_s: 0.3
 
 scan:                           # how a mesh becomes the scanning surface; rho_d limits
-  orientation_smoothing_m: 0.010  # normals averaged over ~the 12 x 40 mm probe face (6 mm: 4.0 deg
+  orientation_smoothing_m: 0.014  # normals averaged over ~the 12 x 40 mm probe face (6 mm: 4.0 deg
                                   # RMS against the face-averaged truth in ius run, 10 mm: 2.7)
   chart_focus_radius_m: 0.04      # undistorted chart within 4 cm of the scan centre
   chart_s1_direction: [1, 0, 0]   # s1 along the base x axis (projected on the surface)

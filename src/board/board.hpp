@@ -127,10 +127,26 @@ struct InputAges {  // seconds
   double command = 0.5;
 };
 
+// Speed and separation near the tissue: probe_speed_max_m_s holds wherever the probe tip or the
+// camera is within clearance_m of the tissue box; farther out the probe may move at the
+// free-space speed (at most ISO 10218-1's reduced speed, 0.25 m/s). The board checks that a
+// category-1 stop started at the clearance's edge at the free-space speed ends outside the box:
+// clearance_m >= probe_speed_max_m_s x stop1_duration_s. Absent from a board: one limit
+// everywhere.
+struct FreeSpaceSpeed {
+  bool enabled = false;
+  double probe_speed_max_m_s = 0.0;
+  Vector3 tissue_min = Vector3::Zero();  // the box that holds the tissue, base frame
+  Vector3 tissue_max = Vector3::Zero();
+  double clearance_m = 0.0;
+};
+
 struct Limits {
   JointLimits joints;
   ForceLimits force;
-  double probe_speed_max_m_s = 0.05;
+  double probe_speed_max_m_s = 0.05;  // the probe near the tissue (all of the space without
+                                      // free_space)
+  FreeSpaceSpeed free_space;
   Vector3 workspace_min = Vector3::Zero();
   Vector3 workspace_max = Vector3::Zero();
   Plane keep_out;  // the table; the probe stays on the normal's side by keep_out_margin_m

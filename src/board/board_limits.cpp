@@ -1,4 +1,6 @@
 #include <cmath>
+#include <sstream>
+#include <string>
 
 #include "board/board_sections.hpp"
 
@@ -46,12 +48,45 @@ void parseInputAges(const YamlField& field, InputAges& ages) {
   ages.command = field.at("command_s").positive();
 }
 
+std::string number(double value) {
+  std::ostringstream text;
+  text << value;
+  return text.str();
+}
+
+// After probe_speed_max_m_s and stop1_duration_s, which it is checked against.
+void parseFreeSpace(const YamlField& field, const Limits& limits, FreeSpaceSpeed& free_space) {
+  field.allowKeys({"probe_speed_max_m_s", "tissue_box", "clearance_m"});
+  const YamlField speed = field.at("probe_speed_max_m_s");
+  free_space.probe_speed_max_m_s = speed.numberIn(0.0, 0.25);
+  if (free_space.probe_speed_max_m_s <= limits.probe_speed_max_m_s) {
+    speed.fail("a speed above limits.probe_speed_max_m_s (" + number(limits.probe_speed_max_m_s) +
+               " m/s)");
+  }
+  const YamlField box = field.at("tissue_box");
+  box.allowKeys({"min", "max"});
+  free_space.tissue_min = box.at("min").vector<3>();
+  const YamlField box_max = box.at("max");
+  free_space.tissue_max = box_max.vector<3>();
+  if ((free_space.tissue_max.array() <= free_space.tissue_min.array()).any()) {
+    box_max.fail("a corner above tissue_box.min on every axis");
+  }
+  const YamlField clearance = field.at("clearance_m");
+  free_space.clearance_m = clearance.positive();
+  const double stopping = free_space.probe_speed_max_m_s * limits.stop1_duration_s;
+  if (free_space.clearance_m < stopping) {
+    clearance.fail("at least probe_speed_max_m_s x limits.stop1_duration_s = " + number(stopping) +
+                   " m (a stop at the edge must end outside the box)");
+  }
+  free_space.enabled = true;
+}
+
 }  // namespace
 
 void parseLimits(const YamlField& field, Limits& limits) {
   field.allowKeys({"joints", "force", "probe_speed_max_m_s", "workspace", "keep_out_plane",
                    "penetration_max_m", "orientation_max_deg", "input_age", "overrun_cycles_max",
-                   "retreat_distance_m", "stop1_duration_s"});
+                   "retreat_distance_m", "stop1_duration_s", "free_space"});
   parseJointLimits(field.at("joints"), limits.joints);
   parseForceLimits(field.at("force"), limits.force);
   limits.probe_speed_max_m_s = field.at("probe_speed_max_m_s").positive();
@@ -77,6 +112,9 @@ void parseLimits(const YamlField& field, Limits& limits) {
   limits.overrun_cycles_max = static_cast<int>(field.at("overrun_cycles_max").integerIn(1, 1000));
   limits.retreat_distance_m = field.at("retreat_distance_m").positive();
   limits.stop1_duration_s = field.at("stop1_duration_s").numberIn(0.001, 10.0);
+  if (auto free_space = field.find("free_space")) {
+    parseFreeSpace(*free_space, limits, limits.free_space);
+  }
 }
 
 }  // namespace ius::board

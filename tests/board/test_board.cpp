@@ -60,7 +60,7 @@ TEST_CASE("the sim board loads with every section", "[board]") {
   REQUIRE(board.camera.has_value());
   REQUIRE(board.markers.has_value());
   CHECK(board.markers->ids.size() == 4);
-  CHECK(board.scan.orientation_smoothing_m == 0.010);
+  CHECK(board.scan.orientation_smoothing_m == 0.014);
   CHECK(board.scan.tangent.velocity == 0.01);
   CHECK(board.gains.surface.orientation_jacobian == board::OrientationJacobian::kDecoupled);
   CHECK(board.gains.friction_compensation.fraction == 0.8);
@@ -180,6 +180,35 @@ TEST_CASE("a keep-out plane needs a non-zero normal", "[board][bad-input]") {
     for (int i = 0; i < 3; ++i) b["limits"]["keep_out_plane"]["normal"][i] = 0;
   });
   CHECK_THAT(loadError(dir), Contains("limits.keep_out_plane.normal") && Contains("non-zero"));
+}
+
+TEST_CASE("the free-space speed zone is checked against the stop it must allow",
+          "[board][bad-input]") {
+  const board::Board sim = board::loadBoard(kSimBoard);
+  REQUIRE(sim.limits.free_space.enabled);
+  CHECK(sim.limits.free_space.probe_speed_max_m_s > sim.limits.probe_speed_max_m_s);
+  CHECK(sim.limits.free_space.clearance_m >=
+        sim.limits.free_space.probe_speed_max_m_s * sim.limits.stop1_duration_s);
+
+  auto zone = [](YAML::Node& b) -> YAML::Node { return b["limits"]["free_space"]; };
+  CHECK_THAT(loadError(editedBoard("fs_slow",
+                                   [&](YAML::Node& b) { zone(b)["probe_speed_max_m_s"] = 0.04; })),
+             Contains("limits.free_space.probe_speed_max_m_s = '0.04") &&
+                 Contains("above limits.probe_speed_max_m_s (0.05 m/s)"));
+  CHECK_THAT(loadError(editedBoard("fs_iso",
+                                   [&](YAML::Node& b) { zone(b)["probe_speed_max_m_s"] = 0.5; })),
+             Contains("limits.free_space.probe_speed_max_m_s = '0.5'") && Contains("0.25"));
+  // 0.15 m/s braked over the 0.3 s category-1 stop needs 45 mm.
+  CHECK_THAT(
+      loadError(editedBoard("fs_clear", [&](YAML::Node& b) { zone(b)["clearance_m"] = 0.03; })),
+      Contains("limits.free_space.clearance_m = '0.0") && Contains("stop1_duration_s = 0.045 m"));
+  CHECK_THAT(loadError(editedBoard("fs_box",
+                                   [&](YAML::Node& b) { zone(b)["tissue_box"]["max"][2] = -0.1; })),
+             Contains("limits.free_space.tissue_box.max") && Contains("above tissue_box.min"));
+  // Without the section one limit holds everywhere.
+  const auto plain =
+      editedBoard("fs_none", [](YAML::Node& b) { b["limits"].remove("free_space"); });
+  CHECK_FALSE(board::loadBoard(plain).limits.free_space.enabled);
 }
 
 TEST_CASE("an unreadable or malformed file is rejected", "[board][bad-input]") {

@@ -86,7 +86,7 @@ TEST_CASE("each watch trips with its reaction, and the event names cycle, value 
       {"total force", Watch::kTotalForce, SafetyState::kRetreat,
        [](Rig& r) { r.input.force = Vector3(4.5, 3.0, 0.0); }},
       {"probe speed", Watch::kProbeSpeed, SafetyState::kStop1,
-       [](Rig& r) { r.input.qdot(0) = 0.5; }},
+       [](Rig& r) { r.input.qdot(0) = 1.0; }},  // 0.3 m/s: above the free-space speed too
       {"joint position with braking distance", Watch::kJointPosition, SafetyState::kStop1,
        [](Rig& r) {
          r.input.q(6) = 2.8;  // inside the range, but braking from 2 rad/s ends beyond 2.8973
@@ -145,6 +145,45 @@ TEST_CASE("each watch trips with its reaction, and the event names cycle, value 
       CHECK(out.tau.isZero());
     }
   }
+}
+
+TEST_CASE("the probe may move at the free-space speed only away from the tissue box") {
+  // Joint 1 at 0.3 rad/s swings the probe tip, 0.31 m from its axis, at about 0.09 m/s: above
+  // the 0.05 m/s near the tissue, below the 0.15 m/s away from it.
+  auto run = [](const std::function<void(Rig&)>& place) {
+    Rig rig;
+    REQUIRE(rig.model.limits.free_space.enabled);
+    place(rig);
+    rig.step();
+    rig.input.qdot(0) = 0.3;
+    for (int i = 0; i < 5; ++i) rig.step();
+    const bool tripped = rig.logged(Watch::kProbeSpeed);
+    return std::pair{tripped, tripped ? rig.data.log.newest().limit : 0.0};
+  };
+  const auto far = run([](Rig& r) {
+    r.model.limits.free_space.tissue_min = r.tcp.translation + Vector3(0.2, -0.05, -0.4);
+    r.model.limits.free_space.tissue_max = r.tcp.translation + Vector3(0.35, 0.05, -0.3);
+  });
+  CHECK_FALSE(far.first);
+  // The tip 30 mm above the box: within the 50 mm clearance.
+  const auto near = run([](Rig& r) {
+    r.model.limits.free_space.tissue_min = r.tcp.translation + Vector3(-0.05, -0.05, -0.1);
+    r.model.limits.free_space.tissue_max = r.tcp.translation + Vector3(0.05, 0.05, -0.03);
+  });
+  CHECK(near.first);
+  CHECK(near.second == Approx(0.05));  // the event names the near-tissue limit
+  // The camera near the box is enough, wherever the tip is.
+  const auto camera_near = run([](Rig& r) {
+    model::Data data;
+    model::forwardKinematics(r.model.robot, data, r.input.q);
+    const Vector3 camera = model::framePose(r.model.robot, data, r.model.camera_frame).translation;
+    r.model.limits.free_space.tissue_min = camera + Vector3(0.01, -0.02, -0.02);
+    r.model.limits.free_space.tissue_max = camera + Vector3(0.05, 0.02, 0.02);
+  });
+  CHECK(camera_near.first);
+  // Without the zone the near limit holds everywhere.
+  const auto plain = run([](Rig& r) { r.model.limits.free_space.enabled = false; });
+  CHECK(plain.first);
 }
 
 TEST_CASE("the contact-force warning at 2 N only warns, once per crossing") {

@@ -211,7 +211,7 @@ StepStatus controllerStep(const ControllerModel& model, ControllerData& data,
       data.rho_dot = surfaceRate(data.coordinates, *input.surface_point, tcp_velocity, omega);
       Vector6 error;
       error.head<3>() = input.surface.position - data.coordinates.rho.head<3>();
-      error.tail<3>() = -data.coordinates.rho.tail<3>();  // eps_d = 0: R_d itself is commanded
+      error.tail<3>() = input.surface.eps - data.coordinates.rho.tail<3>();
       Vector6 rate_error;
       rate_error.head<3>() = input.surface.velocity - data.rho_dot.head<3>();
       if (exact_eps_rows) {

@@ -86,6 +86,10 @@ struct SurfaceSetpoint {
   Vector3 position = Vector3::Zero();  // (s1_d, s2_d, d_d) in m
   Vector3 velocity = Vector3::Zero();  // their rates, m/s
   double psi = 0.0;                    // commanded rotation about the normal (rad)
+  // eps_d: the orientation error left to the probe (the vector part of R_d^T R, as rho's eps).
+  // 0 is aligned with the surface; ControlCore leads it in from the probe's own at the start of
+  // a surface mode, so the switch is no step in torque.
+  Vector3 eps = Vector3::Zero();
 };
 
 struct JointSetpoint {

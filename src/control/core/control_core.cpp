@@ -5,6 +5,7 @@
 
 #include "control/core/robot_io.hpp"
 #include "control/model/model_builder.hpp"
+#include "control/safety/probe_speed_zone.hpp"
 
 namespace ius::core {
 
@@ -79,7 +80,8 @@ ControlCore::ControlCore(const board::Board& board, surface::SurfaceSlot* slot)
       tool_gravity_(ft::ToolGravity(board)),
       joint_limits_(board.limits.joints),
       probe_speed_max_(board.limits.probe_speed_max_m_s),
-      orientation_max_(board.limits.orientation_max_rad) {
+      orientation_max_(board.limits.orientation_max_rad),
+      lead_in_rate_(0.5 * board.scan.rotation.velocity) {
   controller::initControllerData(controller_model_, controller_data_);
   safety::initSafetyData(safety_model_, safety_data_);
   ft_frame_ = model::frameIndex(robot_, "ft_sensor");
@@ -96,6 +98,16 @@ bool ControlCore::startSurfaceMode() noexcept {
   const double psi = std::atan2(-x_axis.dot(point_.frame.col(1)), x_axis.dot(point_.frame.col(0)));
   setpoints_.reset(controller::Vector4(point_.s.x(), point_.s.y(), point_.signed_distance, psi));
   setpoint_moving_ = false;
+  // The tilt the probe has against the surface is led out, not stepped: a few degrees stepped at
+  // the orientation stiffness is a torque step that throws the tip past the probe-speed watch.
+  Eigen::Quaterniond error(controller::desiredProbeRotation(point_.frame, psi).transpose() *
+                           controller_data_.tcp_pose.rotation);
+  error.normalize();
+  if (error.w() < 0.0) error.coeffs() = -error.coeffs();
+  lead_in_eps_ = error.vec();
+  const double angle = 2.0 * std::asin(std::min(1.0, lead_in_eps_.norm()));
+  lead_in_duration_s_ = std::max(kLeadInMinS, angle / lead_in_rate_);
+  lead_in_elapsed_s_ = 0.0;
   // The null-space posture becomes the configuration the arm is in: otherwise the switch from
   // the joint hold pulls the elbow towards the board's posture at once.
   controller_model_.posture = q_;
@@ -159,20 +171,36 @@ CommandResult ControlCore::checkMove(const runtime::Command& command) noexcept {
       return resultFor(command, Refusal::kJointAcceleration, i, acceleration, acceleration_limit);
     }
   }
-  // The probe's speed along the path, sampled (the safety monitor's probe-speed watch).
+  // The probe's speed along the path, sampled, against the safety monitor's probe-speed watch
+  // at each sample's place (the free-space speed away from the tissue box).
   constexpr int kSamples = 16;
-  double peak = 0.0;
-  for (int k = 1; k < kSamples; ++k) {
+  const model::FrameIndex camera = safety_model_.camera_frame;
+  std::array<Eigen::Vector3d, kSamples + 1> tcp, camera_position;
+  std::array<double, kSamples + 1> speed{};
+  for (int k = 0; k <= kSamples; ++k) {
     const double u = static_cast<double>(k) / kSamples;
     const model::JointVector q = q_ + (u * u * (3.0 - 2.0 * u)) * delta;
     const model::JointVector qdot = (6.0 * u * (1.0 - u) / duration) * delta;
     model::forwardKinematics(robot_, move_check_, q);
     model::frameJacobian(robot_, move_check_, tcp_frame_, move_jacobian_);
-    peak = std::max(peak, (move_jacobian_.topRows<3>() * qdot).norm());
+    tcp[k] = model::framePose(robot_, move_check_, tcp_frame_).translation;
+    camera_position[k] =
+        camera >= 0 ? model::framePose(robot_, move_check_, camera).translation : tcp[k];
+    speed[k] = (move_jacobian_.topRows<3>() * qdot).norm();
   }
-  const double speed_limit = kMovePlanningMargin * probe_speed_max_;
-  if (!(peak <= speed_limit))
-    return resultFor(command, Refusal::kProbeSpeed, -1, peak, speed_limit);
+  double worst_ratio = 0.0, worst_speed = 0.0, worst_limit = 0.0;
+  for (int k = 1; k < kSamples; ++k) {
+    const double limit =
+        kMovePlanningMargin * safety::sampledPathLimit(safety_model_.limits, tcp.data(),
+                                                       camera_position.data(), kSamples + 1, k);
+    if (!(speed[k] / limit <= worst_ratio)) {
+      worst_ratio = speed[k] / limit;
+      worst_speed = speed[k];
+      worst_limit = limit;
+    }
+  }
+  if (!(worst_ratio <= 1.0))
+    return resultFor(command, Refusal::kProbeSpeed, -1, worst_speed, worst_limit);
   return resultFor(command);
 }
 
@@ -410,6 +438,10 @@ void ControlCore::step(const CoreInput& input, CoreOutput& output) noexcept {
     in.surface.position = setpoint_.position.head<3>();
     in.surface.velocity = setpoint_.velocity.head<3>();
     in.surface.psi = setpoint_.position[3];
+    lead_in_elapsed_s_ =
+        std::min(lead_in_elapsed_s_ + controller_model_.period_s, lead_in_duration_s_);
+    const double u = lead_in_elapsed_s_ / lead_in_duration_s_;
+    in.surface.eps = (1.0 - u * u * (3.0 - 2.0 * u)) * lead_in_eps_;
   } else if (mode_ == CommandType::kGravity) {
     in.mode = controller::ControlMode::kGravityCompensation;
   } else {

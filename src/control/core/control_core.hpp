@@ -94,6 +94,7 @@ class ControlCore {
   static constexpr double kTareRestSpeed = 0.01;  // rad/s
   // A move_joints is planned to at most this share of the watches' limits (tracking margin).
   static constexpr double kMovePlanningMargin = 0.8;
+  static constexpr double kLeadInMinS = 0.25;   // the shortest orientation lead-in
   static constexpr double kResetTimeout = 0.5;  // s for the drives to report Operation Enabled
 
   // Throws the model / controller / safety config errors naming the field. Not RT.
@@ -159,6 +160,13 @@ class ControlCore {
   board::JointLimits joint_limits_;
   double probe_speed_max_ = 0.0;
   double orientation_max_ = 0.0;
+  // The orientation lead-in of a surface mode: eps_d from the probe's own error at the start
+  // (lead_in_eps_) to 0 by a smoothstep over lead_in_duration_s_, turning at most half the
+  // board's scan.rotation velocity on average.
+  double lead_in_rate_ = 0.0;  // rad/s
+  Eigen::Vector3d lead_in_eps_ = Eigen::Vector3d::Zero();
+  double lead_in_elapsed_s_ = 0.0;
+  double lead_in_duration_s_ = 1.0;
   model::Data move_check_;  // scratch for checking a move's probe speed
   model::Jacobian move_jacobian_ = model::Jacobian::Zero();
 

@@ -7,6 +7,8 @@
 
 #include <Eigen/Geometry>
 
+#include "control/safety/probe_speed_zone.hpp"
+
 namespace ius::safety {
 namespace {
 
@@ -261,9 +263,15 @@ SafetyState safetyStep(const SafetyModel& model, SafetyData& data, const SafetyI
     // At its range the sensor no longer measures: the force is at least that, above the limit.
     eval.check(Watch::kFtSaturated, input.ft_saturated, input.force.norm(),
                limits.force.total_limit_n);
+    // The camera is kept off the table and, with the tip, out of the near-tissue zone.
+    Vector3 camera_position = Vector3::Zero();
+    if (model.camera_frame >= 0) {
+      camera_position = model::framePose(model.robot, *robot, model.camera_frame).translation;
+    }
     const double speed = tcp_velocity.norm();
-    eval.check(Watch::kProbeSpeed, speed > limits.probe_speed_max_m_s, speed,
-               limits.probe_speed_max_m_s);
+    const double speed_limit =
+        probeSpeedLimitAt(limits, p, model.camera_frame >= 0 ? &camera_position : nullptr);
+    eval.check(Watch::kProbeSpeed, speed > speed_limit, speed, speed_limit);
 
     const board::JointLimits& joints = limits.joints;
     for (int i = 0; i < model::kDof; ++i) {
@@ -292,10 +300,7 @@ SafetyState safetyStep(const SafetyModel& model, SafetyData& data, const SafetyI
                  limits.keep_out_margin_m, frame);
     };
     keep_out(p, model.tcp_frame);
-    if (model.camera_frame >= 0) {
-      keep_out(model::framePose(model.robot, *robot, model.camera_frame).translation,
-               model.camera_frame);
-    }
+    if (model.camera_frame >= 0) keep_out(camera_position, model.camera_frame);
 
     if (point != nullptr) {
       eval.check(Watch::kPenetration, point->signed_distance < -limits.penetration_max_m,

@@ -7,6 +7,6 @@ ius_add_library(ius_run_procedure
           telemetry_table.cpp us_acquisition.cpp
   PUBLIC_LIBS ius_orchestrator ius_board ius_us_phantom ius_ultrasound_sim ius_us_compounding
               ius_us_recording ius_us_contact ius_scan_plan ius_igtl ius_geometry ius_ipc ius_model
-              ius_bus_sim
+              ius_bus_sim ius_move_timing
   PRIVATE_LIBS nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 target_include_directories(ius_run_procedure SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -11,7 +11,9 @@
 #include <thread>
 
 #include "board/board.hpp"
+#include "control/core/move_timing.hpp"
 #include "control/model/model_builder.hpp"
+#include "control/safety/probe_speed_zone.hpp"
 #include "control/scan_plan/chart_region.hpp"
 #include "control/scan_plan/coverage_map.hpp"
 #include "control/scan_plan/scan_pattern.hpp"
@@ -46,6 +48,7 @@ constexpr double kWaitStepS = 0.02;
 // Where the approach starts: this far over the perceived mesh's top, probe straight down; low,
 // because far above a folded surface the closest point (and with it s and the normal) jumps.
 constexpr double kAboveTopM = 0.006;
+constexpr double kClearMarginM = 0.03;  // above the free-space zone's edge
 // Figures' bounds (issue 13).
 constexpr double kDRmsBoundMm = 0.5;
 constexpr double kNormalErrorBoundDeg = 2.0;
@@ -71,26 +74,6 @@ std::string slurp(const fs::path& path) {
   std::stringstream text;
   text << in.rdbuf();
   return text.str();
-}
-
-std::string moveLine(const model::JointVector& q, double duration_s) {
-  std::ostringstream line;
-  line.precision(9);
-  line << "move_joints";
-  for (int i = 0; i < 7; ++i) line << " " << q[i];
-  line << ' ' << duration_s;
-  return line.str();
-}
-
-// The value after "= " and the limit after "limit " in a refusal such as
-// `error move_joints: probe peak speed = 0.25 m/s is above the limit 0.04 m/s: ...`; 0 if absent.
-double refusalRatio(const std::string& reply) {
-  const auto eq = reply.find("= ");
-  const auto limit = reply.find("limit ");
-  if (eq == std::string::npos || limit == std::string::npos) return 0.0;
-  const double value = std::strtod(reply.c_str() + eq + 2, nullptr);
-  const double bound = std::strtod(reply.c_str() + limit + 6, nullptr);
-  return bound > 0.0 ? value / bound : 0.0;
 }
 
 Eigen::Isometry3d probePose(const ipc::RobotStateSample& s) {
@@ -139,7 +122,14 @@ class Procedure {
   // The board's posture by a joint move ius-control accepts: a move refused for a peak speed or
   // acceleration (nothing moved) is sent again, slower by what the refusal says.
   void moveJoints(const model::JointVector& q, const std::string& what);
+  // To q directly, or through `via` when that is faster (planned durations).
+  void moveJointsVia(const std::optional<model::JointVector>& via, const model::JointVector& q,
+                     const std::string& what);
+  model::JointVector measuredJoints() const;
   model::JointVector posture() const;
+  // The TCP height at which the free-space speed holds over the tissue box, if the board has
+  // one and tcp_z is below it.
+  std::optional<double> clearHeight(double tcp_z) const;
   void acquireFrame(const std::string& stage, bool thumbnail, bool record);
   void finishFigures();
   void writeReport();
@@ -283,9 +273,16 @@ std::string Procedure::approach() {
   for (const Eigen::Vector3d& v : mesh_.vertices)
     if (v.z() > top.z()) top = v;
   if (mesh_.vertices.empty()) throw OrchestratorError("approach: no perceived mesh");
-  const model::JointVector above = sim::postureWithTcpAt(
-      robot_, top + Eigen::Vector3d(0, 0, kAboveTopM), Eigen::Vector3d(0, 0, -1), posture());
-  moveJoints(above, "approach: the move over the mesh's top");
+  const Eigen::Vector3d down(0, 0, -1);
+  const model::JointVector above =
+      sim::postureWithTcpAt(robot_, top + Eigen::Vector3d(0, 0, kAboveTopM), down, posture());
+  // Possibly at the free-space speed down to where it ends (limits.free_space), then slowly the
+  // rest: one smoothstep is held to the near-tissue speed over all of its way in the zone.
+  std::optional<model::JointVector> via;
+  if (const auto clear = clearHeight(top.z())) {
+    via = sim::postureWithTcpAt(robot_, Eigen::Vector3d(top.x(), top.y(), *clear), down, posture());
+  }
+  moveJointsVia(via, above, "approach: the move over the mesh's top");
   progress_.update(40, "tare");
   link().runUntil(
       "approach: a verified F/T tare",
@@ -305,40 +302,63 @@ std::string Procedure::approach() {
          std::to_string(first.x() * 1e3) + ", " + std::to_string(first.y() * 1e3) + ") mm";
 }
 
+std::optional<double> Procedure::clearHeight(double tcp_z) const {
+  const board::FreeSpaceSpeed& zone = board_.limits.free_space;
+  if (!zone.enabled) return std::nullopt;
+  // Past the clearance, the planners' extra clearance and a sample spacing's worth.
+  const double clear =
+      zone.tissue_max.z() + zone.clearance_m + safety::kPlanningClearanceM + kClearMarginM;
+  if (tcp_z >= clear) return std::nullopt;
+  return clear;
+}
+
 model::JointVector Procedure::posture() const {
   model::JointVector q;
   for (int i = 0; i < 7; ++i) q[i] = board_.gains.nullspace.posture[i];
   return q;
 }
 
-void Procedure::moveJoints(const model::JointVector& q, const std::string& what) {
-  double duration = 2.0;
-  for (int attempt = 0; attempt < 6; ++attempt) {
-    const std::string line = moveLine(q, duration);
-    const std::string reply =
-        session_->gate()->command(session_->socketPath(), line, 1.0 / board_.control.rate_hz);
-    if (reply.rfind("ok", 0) == 0) {
-      // A joint move is not a setpoint queue: it is over after its duration, once the arm rests.
-      link().run(duration);
-      link().runUntil(
-          what + " (the arm at rest)",
-          [&](const StatusLine&) {
-            const auto state = session_->robotState();
-            if (!state) return false;
-            for (double qdot : state->qdot)
-              if (std::abs(qdot) > 0.01) return false;
-            return true;
-          },
-          kWaitStepS, 5.0);
-      return;
-    }
-    const double ratio = refusalRatio(reply);
-    if (reply.find("peak") == std::string::npos || ratio <= 1.0)
-      throw ControlRefused(what + ": ius-control refused `" + line + "`: " + reply);
-    // Peak speed scales with 1/T, peak acceleration with 1/T^2.
-    duration *= (reply.find("acceleration") != std::string::npos ? std::sqrt(ratio) : ratio) * 1.05;
+model::JointVector Procedure::measuredJoints() const {
+  const auto state = session_->robotState();
+  if (!state) throw OrchestratorError("no robot state on the channel");
+  model::JointVector q;
+  for (int i = 0; i < 7; ++i) q[i] = state->q[i];
+  return q;
+}
+
+void Procedure::moveJointsVia(const std::optional<model::JointVector>& via,
+                              const model::JointVector& q, const std::string& what) {
+  const model::JointVector from = measuredJoints();
+  if (via) {
+    const double direct = core::planMoveDuration(robot_, board_.limits, from, q);
+    const double through = core::planMoveDuration(robot_, board_.limits, from, *via) +
+                           core::planMoveDuration(robot_, board_.limits, *via, q);
+    if (through < direct) moveJoints(*via, what + " (via the free-space zone's edge)");
   }
-  throw ControlRefused(what + ": no move duration ius-control accepts");
+  moveJoints(q, what);
+}
+
+void Procedure::moveJoints(const model::JointVector& q, const std::string& what) {
+  // Timed from where the arm is, as ius-control's move check will take it (core::MoveTiming):
+  // a refusal is then a real one, reported with its reason.
+  const double duration = core::planMoveDuration(robot_, board_.limits, measuredJoints(), q);
+  const std::string line = core::moveJointsLine(q, duration);
+  const std::string reply =
+      session_->gate()->command(session_->socketPath(), line, 1.0 / board_.control.rate_hz);
+  if (reply.rfind("ok", 0) != 0)
+    throw ControlRefused(what + ": ius-control refused `" + line + "`: " + reply);
+  // A joint move is not a setpoint queue: it is over after its duration, once the arm rests.
+  link().run(duration);
+  link().runUntil(
+      what + " (the arm at rest)",
+      [&](const StatusLine&) {
+        const auto rest = session_->robotState();
+        if (!rest) return false;
+        for (double qdot : rest->qdot)
+          if (std::abs(qdot) > 0.01) return false;
+        return true;
+      },
+      kWaitStepS, 5.0);
 }
 
 std::string Procedure::contact() {
@@ -428,7 +448,16 @@ std::string Procedure::retract() {
 }
 
 std::string Procedure::park() {
-  moveJoints(posture(), "park");
+  // Possibly slowly up out of the near-tissue zone, then at the free-space speed to the posture.
+  std::optional<model::JointVector> via;
+  if (const auto state = session_->robotState()) {
+    const Eigen::Isometry3d probe = probePose(*state);
+    if (const auto clear = clearHeight(probe.translation().z())) {
+      const Eigen::Vector3d up(probe.translation().x(), probe.translation().y(), *clear);
+      via = sim::postureWithTcpAt(robot_, up, probe.linear().col(2), measuredJoints());
+    }
+  }
+  moveJointsVia(via, posture(), "park");
   link().command("hold");
   return "at the board's posture, holding";
 }

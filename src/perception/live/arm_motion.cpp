@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <stdexcept>
 
 #include "perception/live/live_error.hpp"
 
@@ -13,13 +12,6 @@ namespace {
 
 double wallNowS() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
-void requirePositive(double value, const std::string& field) {
-  if (!(value > 0.0)) {
-    throw std::invalid_argument("move timing: " + field + " = " + std::to_string(value) +
-                                " must be > 0");
-  }
 }
 
 StateSample toStateSample(const ipc::RobotStateSample& s, double t_s, double rate_hz) {
@@ -34,52 +26,6 @@ StateSample toStateSample(const ipc::RobotStateSample& s, double t_s, double rat
 }
 
 }  // namespace
-
-double planMoveDuration(const model::Model& robot, const board::Limits& limits,
-                        const model::JointVector& from, const model::JointVector& to,
-                        const MoveTiming& timing) {
-  const double share = timing.check_fraction * timing.margin;
-  const model::JointVector delta = to - from;
-  double duration = timing.min_duration_s;
-  for (int i = 0; i < 7; ++i) {
-    const std::string joint = "limits.joints, joint " + std::to_string(i + 1);
-    requirePositive(limits.joints.velocity_max[i], joint + " velocity_max");
-    requirePositive(limits.joints.braking_decel[i], joint + " braking_decel");
-    const double d = std::abs(delta[i]);
-    duration = std::max(duration, 1.5 * d / (share * limits.joints.velocity_max[i]));
-    duration = std::max(duration, std::sqrt(6.0 * d / (share * limits.joints.braking_decel[i])));
-  }
-  requirePositive(limits.probe_speed_max_m_s, "limits.probe_speed_max_m_s");
-  // The probe's speed scales with 1/T: its peak over a unit-time move gives the bound.
-  const model::FrameIndex tcp = model::frameIndex(robot, "probe_tcp");
-  if (tcp >= 0) {
-    model::Data data;
-    model::Jacobian jacobian;
-    constexpr int kSamples = 64;
-    double peak = 0.0;
-    for (int k = 1; k < kSamples; ++k) {
-      const double u = static_cast<double>(k) / kSamples;
-      const model::JointVector q = from + (u * u * (3.0 - 2.0 * u)) * delta;
-      const model::JointVector qdot = (6.0 * u * (1.0 - u)) * delta;
-      model::forwardKinematics(robot, data, q);
-      model::frameJacobian(robot, data, tcp, jacobian);
-      peak = std::max(peak, (jacobian.topRows<3>() * qdot).norm());
-    }
-    duration = std::max(duration, peak / (share * limits.probe_speed_max_m_s));
-  }
-  return std::ceil(duration * 100.0 - 1e-9) / 100.0;
-}
-
-std::string moveJointsLine(const model::JointVector& q, double duration_s) {
-  std::string line = "move_joints";
-  char number[32];
-  for (int i = 0; i < 7; ++i) {
-    std::snprintf(number, sizeof number, " %.9g", q[i]);
-    line += number;
-  }
-  std::snprintf(number, sizeof number, " %.6g", duration_s);
-  return line + number;
-}
 
 ArmMotion::ArmMotion(RobotLink& link, StateHistory& history, const board::Board& board,
                      const model::Model& robot, RestOptions rest, MoveTiming timing)

@@ -3,40 +3,24 @@
 // wait until the arm rests at the target; every robot-state sample read on the way goes into the
 // StateHistory (the frames' poses come from it).
 //
-// ius-control's check (ControlCore::checkMove) takes the smoothstep over T from the measured
-// start: peak joint velocity 1.5 |dq| / T, peak acceleration 6 |dq| / T^2 and the probe_tcp's
-// peak speed, each within 80 % of the board's watches. planMoveDuration picks the shortest T
-// that keeps all three within `margin` of those 80 % (probe speed sampled more finely than the
-// check does), rounded up to 10 ms. Rest: after T, every |qdot| below rest_speed and every
-// |q - target| below rest_error for rest_hold_s in a row. The move's progress is judged on the
-// controller's clock (sample cycle / control rate), not the link's: a simulator that runs slower
-// or faster than the wall clock stretches both alike.
+// The moves are timed by core::planMoveDuration (control/core/move_timing.hpp). Rest: after T,
+// every |qdot| below rest_speed and every |q - target| below rest_error for rest_hold_s in a row.
+// The move's progress is judged on the controller's clock (sample cycle / control rate), not the
+// link's: a simulator that runs slower or faster than the wall clock stretches both alike.
 #include <functional>
 #include <string>
 
 #include "board/board.hpp"
+#include "control/core/move_timing.hpp"
 #include "control/model/model.hpp"
 #include "perception/live/robot_link.hpp"
 #include "perception/live/state_history.hpp"
 
 namespace ius::perception {
 
-struct MoveTiming {
-  double check_fraction = 0.8;  // ius-control's kMovePlanningMargin
-  // Plan at this share of what the check allows. The check samples the probe speed at u = k/16,
-  // a subset of the planner's k/64 from the same (rested) start, so the share is all margin.
-  double margin = 0.95;
-  double min_duration_s = 0.3;
-};
-
-// The shortest duration of the smoothstep from `from` to `to` that ius-control accepts with the
-// margin. Throws std::invalid_argument naming the joint if a limit of the board is not positive.
-double planMoveDuration(const model::Model& robot, const board::Limits& limits,
-                        const model::JointVector& from, const model::JointVector& to,
-                        const MoveTiming& timing = {});
-
-// The command line: `move_joints q1 .. q7 T`.
-std::string moveJointsLine(const model::JointVector& q, double duration_s);
+using core::moveJointsLine;
+using core::MoveTiming;
+using core::planMoveDuration;
 
 struct RestOptions {
   double rest_speed_rad_s = 0.01;

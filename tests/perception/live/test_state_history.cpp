@@ -14,6 +14,7 @@
 #include "board/board.hpp"
 #include "control/model/model_builder.hpp"
 #include "control/runtime/command_parser.hpp"
+#include "control/safety/probe_speed_zone.hpp"
 #include "perception/live/arm_motion.hpp"
 #include "perception/live/state_history.hpp"
 
@@ -107,48 +108,62 @@ TEST_CASE("state history refuses a gap above 50 ms and times outside it", "[live
 
 TEST_CASE("planned move durations pass the move check with the margin and are the shortest",
           "[live]") {
-  const ius::board::Board board = simBoard();
-  const ius::model::Model robot = ius::model::buildModel(board);
-  const ius::model::FrameIndex tcp = ius::model::frameIndex(robot, "probe_tcp");
-  REQUIRE(tcp >= 0);
-  const ius::perception::MoveTiming timing;
-  // The check's own terms, at duration T, as shares of the allowed (80 %) values: <= margin.
-  auto worstShare = [&](const JointVector& from, const JointVector& to, double T) {
-    const JointVector d = (to - from).cwiseAbs();
-    double worst = 0.0;
-    for (int i = 0; i < 7; ++i) {
-      worst = std::max(worst, 1.5 * d[i] / T / (0.8 * board.limits.joints.velocity_max[i]));
-      worst = std::max(worst, 6.0 * d[i] / (T * T) / (0.8 * board.limits.joints.braking_decel[i]));
+  // On the sim board (the free-space speed away from the phantom) and on it without the zone
+  // (one probe-speed limit): within the margin of the monitor's limits everywhere; without the
+  // zone also the shortest such T (with it the planners' clearance makes T longer on purpose).
+  for (const bool zone : {true, false}) {
+    ius::board::Board board = simBoard();
+    board.limits.free_space.enabled = zone;
+    const ius::model::Model robot = ius::model::buildModel(board);
+    const ius::model::FrameIndex tcp = ius::model::frameIndex(robot, "probe_tcp");
+    const ius::model::FrameIndex camera = ius::model::frameIndex(robot, "camera");
+    REQUIRE(tcp >= 0);
+    REQUIRE(camera >= 0);
+    const ius::perception::MoveTiming timing;
+    // The check's own terms, at duration T, as shares of the allowed (80 %) values: <= margin;
+    // the probe speed against the monitor's limit at each place.
+    auto worstShare = [&](const JointVector& from, const JointVector& to, double T) {
+      const JointVector d = (to - from).cwiseAbs();
+      double worst = 0.0;
+      for (int i = 0; i < 7; ++i) {
+        worst = std::max(worst, 1.5 * d[i] / T / (0.8 * board.limits.joints.velocity_max[i]));
+        worst =
+            std::max(worst, 6.0 * d[i] / (T * T) / (0.8 * board.limits.joints.braking_decel[i]));
+      }
+      ius::model::Data data;
+      ius::model::Jacobian J;
+      for (int k = 1; k < 400; ++k) {  // finer than the planner's 64 samples
+        const double u = k / 400.0;
+        const JointVector q = from + u * u * (3 - 2 * u) * (to - from);
+        const JointVector qdot = 6 * u * (1 - u) / T * (to - from);
+        ius::model::forwardKinematics(robot, data, q);
+        ius::model::frameJacobian(robot, data, tcp, J);
+        const Eigen::Vector3d tip = ius::model::framePose(robot, data, tcp).translation;
+        const Eigen::Vector3d cam = ius::model::framePose(robot, data, camera).translation;
+        const double limit = ius::safety::probeSpeedLimitAt(board.limits, tip, &cam);
+        worst = std::max(worst, (J.topRows<3>() * qdot).norm() / (0.8 * limit));
+      }
+      return worst;
+    };
+    const ius::runtime::CommandLimits limits = ius::runtime::commandLimitsFromBoard(board);
+    std::mt19937 rng(3);
+    const JointVector posture = board.gains.nullspace.posture;
+    for (int trial = 0; trial < 20; ++trial) {
+      std::uniform_real_distribution<double> step(-0.6, 0.6);
+      JointVector to = posture;
+      for (int i = 0; i < 7; ++i) to[i] += step(rng) * (trial % 4 == 0 ? 0.05 : 1.0);
+      const double T = ius::perception::planMoveDuration(robot, board.limits, posture, to, timing);
+      INFO("zone " << zone << " trial " << trial << " T " << T);
+      CHECK(worstShare(posture, to, T) <= timing.margin * 1.001);
+      // 10 ms shorter breaks the margin (T is the exact bound rounded up to 10 ms).
+      if (!zone && T > timing.min_duration_s + 0.01 - 1e-9)
+        CHECK(worstShare(posture, to, T - 0.01) > timing.margin);
+      const auto parsed =
+          ius::runtime::parseCommand(ius::perception::moveJointsLine(to, T), limits);
+      REQUIRE(parsed.command);
+      CHECK(parsed.command->duration_s == Approx(T).epsilon(1e-9));
+      for (int i = 0; i < 7; ++i)
+        CHECK(parsed.command->joints_rad[i] == Approx(to[i]).margin(1e-8));
     }
-    ius::model::Data data;
-    ius::model::Jacobian J;
-    for (int k = 1; k < 400; ++k) {  // finer than the planner's 64 samples
-      const double u = k / 400.0;
-      const JointVector q = from + u * u * (3 - 2 * u) * (to - from);
-      const JointVector qdot = 6 * u * (1 - u) / T * (to - from);
-      ius::model::forwardKinematics(robot, data, q);
-      ius::model::frameJacobian(robot, data, tcp, J);
-      worst = std::max(worst,
-                       (J.topRows<3>() * qdot).norm() / (0.8 * board.limits.probe_speed_max_m_s));
-    }
-    return worst;
-  };
-  const ius::runtime::CommandLimits limits = ius::runtime::commandLimitsFromBoard(board);
-  std::mt19937 rng(3);
-  const JointVector posture = board.gains.nullspace.posture;
-  for (int trial = 0; trial < 20; ++trial) {
-    std::uniform_real_distribution<double> step(-0.6, 0.6);
-    JointVector to = posture;
-    for (int i = 0; i < 7; ++i) to[i] += step(rng) * (trial % 4 == 0 ? 0.05 : 1.0);
-    const double T = ius::perception::planMoveDuration(robot, board.limits, posture, to, timing);
-    INFO("trial " << trial << " T " << T);
-    CHECK(worstShare(posture, to, T) <= timing.margin * 1.001);
-    // 10 ms shorter breaks the margin (T is the exact bound rounded up to 10 ms).
-    if (T > timing.min_duration_s + 0.01 - 1e-9)
-      CHECK(worstShare(posture, to, T - 0.01) > timing.margin);
-    const auto parsed = ius::runtime::parseCommand(ius::perception::moveJointsLine(to, T), limits);
-    REQUIRE(parsed.command);
-    CHECK(parsed.command->duration_s == Approx(T).epsilon(1e-9));
-    for (int i = 0; i < 7; ++i) CHECK(parsed.command->joints_rad[i] == Approx(to[i]).margin(1e-8));
   }
 }
