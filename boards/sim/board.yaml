@@ -26,7 +26,12 @@ control:
 
 gains:
   surface:
-    stiffness: [800, 800, 1500, 120, 120, 10]   # s1, s2, d (N/m); eps (Nm/rad)
+    # d at 1500 N/m: the joint friction the feed-forward leaves (it runs on the setpoint's joint
+    # velocity, not the arm's self-motion) pushes about 68 N s/m x the probe's vertical speed;
+    # at 600 N/m that was 0.6 mm of |d - d_eq| in ius run, at 1500 N/m 0.3 mm. eps at 40 Nm/rad:
+    # stiffer turns the probe closer to its field (120: 0.7 deg against 1.9 at 40) but raises the
+    # one-cycle torque step on the real cortex cap past twice the plane's (tests/sim cortex).
+    stiffness: [800, 800, 1500, 40, 40, 10]   # s1, s2, d (N/m); eps (Nm/rad)
     damping_ratio: 0.8
   joint:
     stiffness: [600, 600, 600, 600, 250, 150, 50]
@@ -73,8 +78,9 @@ limits:
   stop1_duration_s: 0.3
 
 scan:                           # how a mesh becomes the scanning surface; rho_d limits
-  orientation_smoothing_m: 0.014  # normals averaged over ~the 12 x 40 mm probe face (6 mm: 4.0 deg
-                                  # RMS against the face-averaged truth in ius run, 10 mm: 2.7)
+  orientation_smoothing_m: 0.014  # normals averaged over ~the 12 x 40 mm probe face (ius run,
+                                  # against the face-averaged truth: 10 mm 2.28 deg, 14 mm 2.15,
+                                  # 20 mm 2.17, on the 9 x 3-point measure at eps 60 Nm/rad)
   chart_focus_radius_m: 0.04      # undistorted chart within 4 cm of the scan centre
   chart_s1_direction: [1, 0, 0]   # s1 along the base x axis (projected on the surface)
   weld_tolerance_m: 1.0e-5        # ingest welds vertices closer than this (an unwelded STL)

@@ -179,14 +179,15 @@ TEST_CASE(
     CHECK(out.find(std::string("\n") + figure + " ") != std::string::npos);
   }
   CHECK(code == (record.allFiguresOk() ? 0 : 1));
-  // Bounds the procedure meets; the others are reported with CHECK_NOFAIL (closing note).
+  // Every bound holds but two: the wall time is measured on a shared machine (the run is
+  // deterministic in simulated time) and never asserted in a test; the normal error against the
+  // face-averaged truth is not met yet (closing note). Both are reported.
   for (const ius::orchestrator::FigureRecord& f : record.figures) {
     INFO(f.name << " " << f.value << " " << f.unit << " bound " << f.boundText());
-    if (f.name == "demo_max_force_n" || f.name == "demo_coverage_pct" ||
-        f.name == "demo_mesh_rms_mm") {
-      CHECK(f.ok());
-    } else {
+    if (f.name == "demo_wall_s" || f.name == "demo_normal_err_deg_rms") {
       CHECK_NOFAIL(f.ok());
+    } else {
+      CHECK(f.ok());
     }
   }
   // Live streaming: the probe pose and the images during contact and scan, the mesh once.

@@ -7,8 +7,10 @@ namespace ius::orchestrator {
 
 namespace {
 
-constexpr int kFacePointsLength = 9;
-constexpr int kFacePointsWidth = 3;
+// 1 mm apart on the 40 x 12 mm face: the average converges (9 x 3 points, 5 x 6 mm apart,
+// alias the dome's 22 mm folds across the face's width by degrees).
+constexpr int kFacePointsLength = 41;
+constexpr int kFacePointsWidth = 13;
 
 }  // namespace
 
