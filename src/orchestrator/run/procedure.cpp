@@ -119,8 +119,8 @@ class Procedure {
   std::string retract();
   std::string park();
   void safeState();
-  // The board's posture by a joint move ius-control accepts: a move refused for a peak speed or
-  // acceleration (nothing moved) is sent again, slower by what the refusal says.
+  // A joint move timed by core::planMoveDuration from the measured joints, as ius-control's
+  // move check takes it; a refusal is reported with its reason, never retried.
   void moveJoints(const model::JointVector& q, const std::string& what);
   // To q directly, or through `via` when that is faster (planned durations).
   void moveJointsVia(const std::optional<model::JointVector>& via, const model::JointVector& q,
