@@ -2,6 +2,8 @@
 
 #include <vector>
 
+#include "perception/fusion/marching_cubes.hpp"
+
 namespace ius::perception {
 
 Eigen::Isometry3d surveyCameraPose(const Eigen::Vector3d& target, double height_m,
@@ -34,6 +36,30 @@ Obstacles roiObstacles(const PlaneEstimate& plane, const TsdfRoi& roi) {
     o.phantom_box.extend(roi.base_T_grid * Eigen::Vector3d(unit.cwiseProduct(roi.size_m)));
   }
   return o;
+}
+
+FusedMesh meshFromVolume(const TsdfVolume& volume, const PlaneEstimate& plane, double voxel_m,
+                         double table_band_m, int triangle_budget) {
+  FusedMesh fused;
+  const Mesh raw = extractSurface(volume);
+  fused.raw_triangles = static_cast<int>(raw.triangles.size());
+  CleaningOptions cleaning;
+  cleaning.plane_point = plane.centre;
+  cleaning.plane_normal = plane.normal;
+  cleaning.table_band_m = table_band_m;
+  cleaning.triangle_budget = triangle_budget;
+  cleaning.min_triangle_area_m2 = minTriangleArea(voxel_m);
+  fused.mesh = cleanPhantomMesh(raw, cleaning, &fused.cleaning);
+  fused.mesh_rgb = sampleVertexColours(volume, fused.mesh);
+  return fused;
+}
+
+MeshErrorReport errorAboveTable(const Mesh& mesh, const Mesh& phantom,
+                                const Eigen::Vector3d& true_centre,
+                                const Eigen::Vector3d& true_normal) {
+  return meshError(mesh, phantom, [&](const Eigen::Vector3d& p) {
+    return (p - true_centre).dot(true_normal) > 0.003;
+  });
 }
 
 }  // namespace ius::perception

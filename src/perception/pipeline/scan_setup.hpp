@@ -1,10 +1,14 @@
 #pragma once
-// The set-up both perception procedures share (the sim scan at planned poses and the live scan
+// What both perception procedures share (the sim scan at planned poses and the live scan
 // through ius-control): the survey camera pose, the fusion ROI from the localised marker quad,
-// and the obstacle the orbit keeps clear of.
+// the obstacle the orbit keeps clear of, and the mesh made from the fused volume.
 #include <Eigen/Geometry>
 
+#include "perception/fusion/coloured_mesh.hpp"
 #include "perception/fusion/fusion_roi.hpp"
+#include "perception/fusion/mesh_cleaning.hpp"
+#include "perception/fusion/mesh_error.hpp"
+#include "perception/fusion/tsdf_volume.hpp"
 #include "perception/localise/marker_plane.hpp"
 #include "perception/views/view_planner.hpp"
 
@@ -20,5 +24,21 @@ TsdfRoi fusionRoiFromMarkers(const PlaneEstimate& plane, double marker_size_m, R
 
 // The table plane and the fusion ROI's box (the phantom lies inside it).
 Obstacles roiObstacles(const PlaneEstimate& plane, const TsdfRoi& roi);
+
+struct FusedMesh {
+  int raw_triangles = 0;  // marching cubes' output
+  CleaningReport cleaning;
+  Mesh mesh;               // cleaned: the phantom above the table band, within the budget
+  VertexColours mesh_rgb;  // per vertex, from the fused colour (empty without colour)
+};
+
+// Marching cubes over the volume, then the phantom cleaning against the localised plane.
+FusedMesh meshFromVolume(const TsdfVolume& volume, const PlaneEstimate& plane, double voxel_m,
+                         double table_band_m, int triangle_budget);
+
+// The mesh against the ground-truth phantom, over the part more than 3 mm above the true plane.
+MeshErrorReport errorAboveTable(const Mesh& mesh, const Mesh& phantom,
+                                const Eigen::Vector3d& true_centre,
+                                const Eigen::Vector3d& true_normal);
 
 }  // namespace ius::perception

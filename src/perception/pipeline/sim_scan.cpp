@@ -75,20 +75,14 @@ SimScanResult runSimScan(const board::Board& board, const SimScanOptions& o) {
     volume.integrate(frame, k);
     ++result.frames_fused;
   }
-  const Mesh raw = extractSurface(volume);
-  result.raw_triangles = static_cast<int>(raw.triangles.size());
-  CleaningOptions cleaning;
-  cleaning.plane_point = result.plane.centre;
-  cleaning.plane_normal = result.plane.normal;
-  cleaning.table_band_m = o.table_band_m;
-  cleaning.triangle_budget = o.triangle_budget;
-  cleaning.min_triangle_area_m2 = minTriangleArea(o.tsdf.voxel_m);
-  result.mesh = cleanPhantomMesh(raw, cleaning, &result.cleaning);
-  result.mesh_rgb = sampleVertexColours(volume, result.mesh);
-
-  const Eigen::Vector3d c = result.true_centre, n = result.true_normal;
-  result.error = meshError(result.mesh, scene.config().phantom,
-                           [&](const Eigen::Vector3d& p) { return (p - c).dot(n) > 0.003; });
+  FusedMesh fused =
+      meshFromVolume(volume, result.plane, o.tsdf.voxel_m, o.table_band_m, o.triangle_budget);
+  result.raw_triangles = fused.raw_triangles;
+  result.cleaning = fused.cleaning;
+  result.mesh = std::move(fused.mesh);
+  result.mesh_rgb = std::move(fused.mesh_rgb);
+  result.error =
+      errorAboveTable(result.mesh, scene.config().phantom, result.true_centre, result.true_normal);
   return result;
 }
 
