@@ -28,10 +28,11 @@ gains:
   surface:
     # d at 1500 N/m: the joint friction the feed-forward leaves (it runs on the setpoint's joint
     # velocity, not the arm's self-motion) pushes about 68 N s/m x the probe's vertical speed;
-    # at 600 N/m that was 0.6 mm of |d - d_eq| in ius run, at 1500 N/m 0.3 mm. eps at 40 Nm/rad:
-    # stiffer turns the probe closer to its field (120: 0.7 deg against 1.9 at 40) but raises the
-    # one-cycle torque step on the real cortex cap past twice the plane's (tests/sim cortex).
-    stiffness: [800, 800, 1500, 40, 40, 10]   # s1, s2, d (N/m); eps (Nm/rad)
+    # at 600 N/m that was 0.6 mm of |d - d_eq| in ius run, at 1500 N/m 0.3 mm. eps at 60 Nm/rad:
+    # the probe against its own field in ius run 1.3 deg RMS (40: 1.9, 50: 1.5); over the
+    # face-averaged field the real cortex cap's one-cycle torque step stays 1.4x the plane's
+    # (tests/sim cortex; over the 14 mm Gaussian 60 gave 2.1x, past the bound of 2x).
+    stiffness: [800, 800, 1500, 60, 60, 10]   # s1, s2, d (N/m); eps (Nm/rad)
     damping_ratio: 0.8
   joint:
     stiffness: [600, 600, 600, 600, 250, 150, 50]
@@ -78,9 +79,9 @@ limits:
   stop1_duration_s: 0.3
 
 scan:                           # how a mesh becomes the scanning surface; rho_d limits
-  orientation_smoothing_m: 0.014  # normals averaged over ~the 12 x 40 mm probe face (ius run,
-                                  # against the face-averaged truth: 10 mm 2.28 deg, 14 mm 2.15,
-                                  # 20 mm 2.17, on the 9 x 3-point measure at eps 60 Nm/rad)
+  orientation_smoothing_m: 0.003  # a light Gaussian under the face average below (ius run's
+                                  # normal error at eps 40: 0 mm 2.30 deg, 3 mm 2.32, 6 mm 2.71,
+                                  # 14 mm 3.09; the Gaussian alone at 14 mm 3.04)
   chart_focus_radius_m: 0.04      # undistorted chart within 4 cm of the scan centre
   chart_s1_direction: [1, 0, 0]   # s1 along the base x axis (projected on the surface)
   weld_tolerance_m: 1.0e-5        # ingest welds vertices closer than this (an unwelded STL)
@@ -88,11 +89,12 @@ scan:                           # how a mesh becomes the scanning surface; rho_d
   region_max_angle_deg: 90        # ... facing up (a closed or multi-sheet mesh is cut to it)
   smooth_max_edge_m: 0.003        # Loop-subdivide a coarser mesh until its mean edge is below
   envelope_bridge_radius_m: 0     # > 0: scan the envelope a probe face rests on (real cortex: 0.006)
-  # The orientation field averaged over the probe face (orientation_field.hpp) is off (length 0):
-  # it lowers the dome's alignment error against the face-averaged truth from 2.3 to 1.1 deg, but
-  # its ingest takes 5-10 s on a perceived 80k-triangle mesh and its yaw is fixed at ingest;
-  # the Gaussian field (orientation_smoothing_m) is used.
-  orientation_face_length_m: 0
+  # The orientation field: the normals averaged over the probe's 40 x 12 mm face (orientation_
+  # field.hpp, model `area`: a box over the chart, 0.1 s of ingest on the perceived mesh), its
+  # array along base x as ius run holds the probe. `resting` (closest points of a face resting on
+  # the crowns) takes 30 s there and, at eps 60, is unstable over the real cortex cap.
+  orientation_face_length_m: 0.04
+  orientation_face_model: area
   orientation_face_width_m: 0.012
   orientation_face_length_direction: [1, 0, 0]
   orientation_face_depth_m: 0.001

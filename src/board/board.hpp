@@ -296,6 +296,10 @@ struct Scan {
   double orientation_face_width_m = 0.0;
   Vector3 orientation_face_length_direction = Vector3::UnitX();
   double orientation_face_depth_m = 0.001;
+  // orientation_face_model: `area` (the default: the surface's normals averaged over the face's
+  // rectangle, milliseconds) or `resting` (the tissue's closest points to a face resting on it,
+  // seconds; over folds narrower than the face it touches the crowns).
+  bool orientation_face_resting = false;
   // Setpoint generator limits per channel: (s1, s2) in m/s..., d in m/s..., psi in rad/s...
   MotionLimit tangent{0.01, 0.05, 0.5};
   MotionLimit normal{0.005, 0.02, 0.2};

@@ -32,8 +32,8 @@ void parseScan(const YamlField& field, Scan& scan) {
                    "weld_tolerance_m", "region_radius_m", "region_max_angle_deg",
                    "smooth_max_edge_m", "envelope_bridge_radius_m", "envelope_spacing_m",
                    "envelope_smoothing_m", "orientation_face_length_m", "orientation_face_width_m",
-                   "orientation_face_length_direction", "orientation_face_depth_m", "tangent",
-                   "normal", "rotation", "pattern"});
+                   "orientation_face_length_direction", "orientation_face_depth_m",
+                   "orientation_face_model", "tangent", "normal", "rotation", "pattern"});
   if (auto f = field.find("orientation_smoothing_m"))
     scan.orientation_smoothing_m = f->numberIn(0.0, 0.05);
   if (auto f = field.find("chart_focus_radius_m")) scan.chart_focus_radius_m = f->positive();
@@ -54,6 +54,8 @@ void parseScan(const YamlField& field, Scan& scan) {
     scan.orientation_face_width_m = f->numberIn(0.0, 0.2);
   if (auto f = field.find("orientation_face_length_direction"))
     scan.orientation_face_length_direction = f->unitVector();
+  if (auto f = field.find("orientation_face_model"))
+    scan.orientation_face_resting = f->oneOf({"area", "resting"}) == "resting";
   if (auto f = field.find("orientation_face_depth_m"))
     scan.orientation_face_depth_m = f->numberIn(0.0, 0.01);
   if (auto f = field.find("tangent")) parseMotionLimit(*f, scan.tangent);

@@ -60,7 +60,9 @@ TEST_CASE("the sim board loads with every section", "[board]") {
   REQUIRE(board.camera.has_value());
   REQUIRE(board.markers.has_value());
   CHECK(board.markers->ids.size() == 4);
-  CHECK(board.scan.orientation_smoothing_m == 0.014);
+  CHECK(board.scan.orientation_smoothing_m == 0.003);
+  CHECK(board.scan.orientation_face_length_m == 0.04);
+  CHECK_FALSE(board.scan.orientation_face_resting);
   CHECK(board.scan.tangent.velocity == 0.01);
   CHECK(board.gains.surface.orientation_jacobian == board::OrientationJacobian::kDecoupled);
   CHECK(board.gains.friction_compensation.fraction == 0.8);
@@ -71,6 +73,10 @@ TEST_CASE("scan and friction-compensation fields are checked by name", "[board][
   const auto smoothing =
       editedBoard("smoothing", [](YAML::Node& b) { b["scan"]["orientation_smoothing_m"] = -0.01; });
   CHECK_THAT(loadError(smoothing), Contains("scan.orientation_smoothing_m = '-0.01'"));
+  const auto face_model = editedBoard(
+      "face_model", [](YAML::Node& b) { b["scan"]["orientation_face_model"] = "flat"; });
+  CHECK_THAT(loadError(face_model),
+             Contains("scan.orientation_face_model = 'flat'") && Contains("resting"));
   const auto jerk = editedBoard("jerk", [](YAML::Node& b) { b["scan"]["normal"]["jerk"] = 0; });
   CHECK_THAT(loadError(jerk), Contains("scan.normal.jerk = '0'") && Contains("> 0"));
   const auto coupling = editedBoard("coupling", [](YAML::Node& b) {

@@ -133,16 +133,19 @@ TEST_CASE("orientation field: on the dome it turns slower over the folds, d is u
 // 40 x 12 mm probe face, as the closed-loop figures measure alignment.
 namespace {
 
+using FaceModel = surface::FaceFootprint::Model;
+
 std::shared_ptr<const surface::SurfaceModel> buildFace(const geometry::TriangleMesh& mesh,
-                                                       const Vector3d& origin,
+                                                       FaceModel face_model, const Vector3d& origin,
                                                        const Vector3d& length_direction,
-                                                       const Vector3d& s1 = Vector3d::UnitX()) {
+                                                       const Vector3d& s1 = Vector3d::UnitX(),
+                                                       double sigma = 0.006) {
   surface::SurfaceBuildParams params;
   params.chart.origin = origin;
   params.chart.s1_direction = s1;
   params.chart.focus_radius = 0.04;
-  params.orientation_smoothing_m = 0.006;
-  params.orientation_face = surface::FaceFootprint{0.040, 0.012, length_direction, 0.0};
+  params.orientation_smoothing_m = sigma;
+  params.orientation_face = surface::FaceFootprint{face_model, 0.040, 0.012, length_direction, 0.0};
   const auto result = surface::buildSurfaceModel(mesh, params);
   INFO(result.error);
   REQUIRE(result.ok());
@@ -162,8 +165,9 @@ geometry::TriangleMesh corrugation(double wavelength, double amplitude) {
 }  // namespace
 
 TEST_CASE("face field: on a sphere it stays radial, a bad face is refused", "[surface][face]") {
+  const FaceModel face_model = GENERATE(FaceModel::kArea, FaceModel::kResting);
   const auto mesh = geometry::makeSphereCap({0.08, 0.9, 48});
-  const auto model = buildFace(mesh, Vector3d(0, 0, 0.08), Vector3d(1, -1, 0));
+  const auto model = buildFace(mesh, face_model, Vector3d(0, 0, 0.08), Vector3d(1, -1, 0));
   double worst = 0.0;
   for (std::size_t i = 0; i < model->mesh.vertices.size(); ++i) {
     const Vector3d radial = model->mesh.vertices[i].normalized();
@@ -174,7 +178,7 @@ TEST_CASE("face field: on a sphere it stays radial, a bad face is refused", "[su
   // A flat face on a sphere: radial by symmetry, up to the 48-ring facets under the samples.
   CHECK(worst * 180.0 / M_PI < 1.0);
   surface::SurfaceBuildParams params;
-  params.orientation_face = surface::FaceFootprint{0.04, -0.01, Vector3d::UnitX(), 0.0};
+  params.orientation_face = surface::FaceFootprint{face_model, 0.04, -0.01, Vector3d::UnitX(), 0.0};
   const auto refused = surface::buildSurfaceModel(mesh, params);
   CHECK_FALSE(refused.ok());
   CHECK(refused.error.find("orientation_face.width_m") != std::string::npos);
@@ -184,9 +188,16 @@ TEST_CASE("face field: ridges under the face average out along its array, not ac
           "[surface][face]") {
   // 10 mm ridges, 1 mm high (their slopes reach 32 deg): a 40 mm array across them spans four
   // wavelengths and stays level; the 12 mm width across them spans only 1.2 and tilts.
-  const auto mesh = corrugation(0.010, 0.001);
-  const auto across_ridges = buildFace(mesh, Vector3d::Zero(), Vector3d::UnitX());
-  const auto along_ridges = buildFace(mesh, Vector3d::Zero(), Vector3d::UnitY());
+  // The area model's box is on the chart, which measures along the surface: over 32 deg slopes
+  // 40 mm of chart are 3.7 wavelengths, not 4, so it gets ridges 0.4 mm high (14 deg).
+  const FaceModel face_model = GENERATE(FaceModel::kArea, FaceModel::kResting);
+  const auto mesh = corrugation(0.010, face_model == FaceModel::kArea ? 0.0004 : 0.001);
+  // The area model averages the Gaussian's normals: a 6 mm Gaussian would flatten the ridges.
+  const double sigma = face_model == FaceModel::kArea ? 0.0 : 0.006;
+  const auto across_ridges =
+      buildFace(mesh, face_model, Vector3d::Zero(), Vector3d::UnitX(), Vector3d::UnitX(), sigma);
+  const auto along_ridges =
+      buildFace(mesh, face_model, Vector3d::Zero(), Vector3d::UnitY(), Vector3d::UnitX(), sigma);
   double rms_across = 0.0, rms_along = 0.0;
   int counted = 0;
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
@@ -214,9 +225,10 @@ TEST_CASE("face field: it moves exactly with the mesh under a rigid motion", "[s
   geometry::TriangleMesh moved = dome.mesh();
   for (Vector3d& v : moved.vertices) v = rotation * v + translation;
   const Vector3d direction(1, -1, 0);
-  const auto before = buildFace(dome.mesh(), crown, direction);
-  const auto after = buildFace(moved, rotation * crown + translation, rotation * direction,
-                               rotation * Vector3d::UnitX());
+  const FaceModel face_model = GENERATE(FaceModel::kArea, FaceModel::kResting);
+  const auto before = buildFace(dome.mesh(), face_model, crown, direction);
+  const auto after = buildFace(moved, face_model, rotation * crown + translation,
+                               rotation * direction, rotation * Vector3d::UnitX());
   REQUIRE(after->mesh.vertices.size() == before->mesh.vertices.size());
   double worst = 0.0;
   for (std::size_t v = 0; v < before->mesh.vertices.size(); ++v) {
@@ -227,4 +239,49 @@ TEST_CASE("face field: it moves exactly with the mesh under a rigid motion", "[s
   // Up to round-off: the chart moves by ~1e-7 m, which may carry a vertex over a key cell's
   // border (a neighbouring key, 3 mm away, then speaks for it).
   CHECK(worst * 180.0 / M_PI < 0.05);
+}
+
+TEST_CASE("face field (area): the mean of the normals over the face's rectangle, as brute force",
+          "[surface][face]") {
+  // Bumps 15 x 22 mm, 1 mm high, under a face turned 30 deg from s1: the field at each vertex
+  // against the area-weighted normals of every vertex inside the rectangle, summed directly.
+  geometry::PlaneParams plane;
+  plane.size_x = plane.size_y = 0.12;
+  plane.divisions_x = plane.divisions_y = 200;
+  geometry::TriangleMesh mesh = geometry::makePlane(plane);
+  for (Vector3d& v : mesh.vertices)
+    v.z() = 0.001 * std::sin(2.0 * M_PI * v.x() / 0.015) * std::sin(2.0 * M_PI * v.y() / 0.022);
+  const double yaw = 30.0 * M_PI / 180.0;
+  const Vector3d length_direction(std::cos(yaw), std::sin(yaw), 0.0);
+  const auto model =
+      buildFace(mesh, FaceModel::kArea, Vector3d::Zero(), length_direction, Vector3d::UnitX(), 0.0);
+  REQUIRE(model->mesh.vertices.size() == mesh.vertices.size());
+  std::vector<double> area(mesh.vertices.size(), 0.0);
+  for (const Eigen::Vector3i& t : model->mesh.triangles) {
+    const auto& m = model->mesh.vertices;
+    const double third = (m[t[1]] - m[t[0]]).cross(m[t[2]] - m[t[0]]).norm() / 6.0;
+    for (int k = 0; k < 3; ++k) area[static_cast<std::size_t>(t[k])] += third;
+  }
+  const Eigen::Vector2d along(std::cos(yaw), std::sin(yaw)), across(-std::sin(yaw), std::cos(yaw));
+  double error_sq = 0.0, tilt_sq = 0.0;
+  int counted = 0;
+  for (std::size_t v = 0; v < mesh.vertices.size(); v += 37) {
+    const Eigen::Vector2d s = model->chart.s[v];
+    if (s.norm() > 0.025) continue;
+    Vector3d sum = Vector3d::Zero();
+    for (std::size_t w = 0; w < mesh.vertices.size(); ++w) {
+      const Eigen::Vector2d r = model->chart.s[w] - s;
+      if (std::abs(r.dot(along)) <= 0.020 && std::abs(r.dot(across)) <= 0.006)
+        sum += area[w] * model->vertex_normals[w];
+    }
+    error_sq += std::pow(angle(model->orientation_normals[v], sum.normalized()), 2);
+    tilt_sq += std::pow(angle(model->vertex_normals[v], sum.normalized()), 2);
+    ++counted;
+  }
+  REQUIRE(counted > 100);
+  const double error_deg = std::sqrt(error_sq / counted) * 180.0 / M_PI;
+  const double tilt_deg = std::sqrt(tilt_sq / counted) * 180.0 / M_PI;
+  INFO("against brute force " << error_deg << " deg RMS; the mesh's own normals " << tilt_deg);
+  CHECK(error_deg < 0.1 * tilt_deg);
+  CHECK(error_deg < 0.5);
 }

@@ -15,6 +15,8 @@ SurfaceBuildParams buildParamsFromBoard(const board::Board& board, const Eigen::
   params.region_max_angle_deg = board.scan.region_max_angle_deg;
   params.smooth_max_edge_m = board.scan.smooth_max_edge_m;
   params.orientation_face = FaceFootprint{
+      board.scan.orientation_face_resting ? FaceFootprint::Model::kResting
+                                          : FaceFootprint::Model::kArea,
       board.scan.orientation_face_length_m, board.scan.orientation_face_width_m,
       board.scan.orientation_face_length_direction, board.scan.orientation_face_depth_m};
   if (board.scan.envelope_bridge_radius_m > 0.0) {

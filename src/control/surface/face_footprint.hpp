@@ -1,6 +1,7 @@
 #pragma once
 // The probe face the orientation field averages over (orientation_field.hpp,
-// faceAveragedOrientationNormals), as SurfaceBuildParams carries it from the board's scan section.
+// boxAveragedOrientationNormals and faceAveragedOrientationNormals), as SurfaceBuildParams carries
+// it from the board's scan section.
 #include <Eigen/Core>
 
 namespace ius::surface {
@@ -12,6 +13,13 @@ namespace ius::surface {
 // direction, as the controller holds the probe (x = cos psi t1 - sin psi t2), so a rigid motion
 // of the mesh and of the placement (origin, s1 and this direction) leaves the field unchanged.
 struct FaceFootprint {
+  // How the face meets the tissue. kArea: the surface's own normals, area-weighted, averaged over
+  // the face's rectangle on the chart (boxAveragedOrientationNormals: one 2-D pass, milliseconds;
+  // what the face-averaged truth of a height field measures). kResting: the normals of the exact
+  // tissue's closest points to a face resting on it (faceAveragedOrientationNormals: over a fold
+  // the face touches the crowns, not the sulcus floor; closest-point queries, seconds).
+  enum class Model { kArea, kResting };
+  Model model = Model::kArea;
   double length_m = 0.0;
   double width_m = 0.0;
   Eigen::Vector3d length_direction = Eigen::Vector3d::UnitX();

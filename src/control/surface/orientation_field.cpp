@@ -68,6 +68,123 @@ std::vector<double> vertexAreas(const geometry::TriangleMesh& mesh) {
   return area;
 }
 
+// A grid over `coords` (chart coordinates, or the face's rotation of them) with `margin` around
+// them, cells of at least `cell` and at most kMaxCellsPerSide per side, zeroed.
+Grid gridOver(const std::vector<Eigen::Vector2d>& coords, const Eigen::Vector2d& margin,
+              double cell) {
+  Eigen::Vector2d low = coords[0], high = coords[0];
+  for (const Eigen::Vector2d& s : coords) {
+    low = low.cwiseMin(s);
+    high = high.cwiseMax(s);
+  }
+  Grid grid;
+  const Eigen::Vector2d extent = high - low + 2.0 * margin;
+  grid.cell = std::max(cell, extent.maxCoeff() / (kMaxCellsPerSide - 1));
+  grid.origin = low - margin;
+  grid.nx = std::max(2, static_cast<int>(std::ceil(extent.x() / grid.cell)) + 1);
+  grid.ny = std::max(2, static_cast<int>(std::ceil(extent.y() / grid.cell)) + 1);
+  grid.values.assign(static_cast<std::size_t>(grid.nx) * static_cast<std::size_t>(grid.ny),
+                     Eigen::Vector3d::Zero());
+  return grid;
+}
+
+void addBilinear(Grid& grid, const Eigen::Vector2d& p, const Eigen::Vector3d& value) {
+  int x = 0, y = 0;
+  double fx = 0.0, fy = 0.0;
+  locate(grid, p, x, y, fx, fy);
+  grid.at(x, y) += (1.0 - fx) * (1.0 - fy) * value;
+  grid.at(x + 1, y) += fx * (1.0 - fy) * value;
+  grid.at(x, y + 1) += (1.0 - fx) * fy * value;
+  grid.at(x + 1, y + 1) += fx * fy * value;
+}
+
+// The area-weighted normals splatted bilinearly at their coordinates.
+void splatNormals(Grid& grid, const std::vector<Eigen::Vector2d>& coords,
+                  const std::vector<double>& area, const std::vector<Eigen::Vector3d>& normals) {
+  for (std::size_t v = 0; v < coords.size(); ++v) {
+    addBilinear(grid, coords[v], area[v] * normals[v]);
+  }
+}
+
+// The surface itself splatted: each triangle's area over the centroids of its k x k
+// subdivision (k so that they lie at most half a cell apart), each with the normal interpolated
+// from `normals` at its vertices. A box's edges then cut the surface where it is, not at whole
+// vertices: splatted per vertex, a mesh of 1.25 mm edges on 1 mm cells tilts a 40 mm box by a
+// degree over 10 mm ridges that average out exactly.
+void splatTriangles(Grid& grid, const std::vector<Eigen::Vector2d>& coords,
+                    const geometry::TriangleMesh& mesh,
+                    const std::vector<Eigen::Vector3d>& normals) {
+  constexpr int kMaxSubdivision = 16;
+  for (const Eigen::Vector3i& tri : mesh.triangles) {
+    const auto a = static_cast<std::size_t>(tri[0]), b = static_cast<std::size_t>(tri[1]),
+               c = static_cast<std::size_t>(tri[2]);
+    const double area =
+        0.5 *
+        (mesh.vertices[b] - mesh.vertices[a]).cross(mesh.vertices[c] - mesh.vertices[a]).norm();
+    const double longest = std::max({(coords[b] - coords[a]).norm(), (coords[c] - coords[b]).norm(),
+                                     (coords[a] - coords[c]).norm()});
+    const int k =
+        std::clamp(static_cast<int>(std::ceil(longest / (0.5 * grid.cell))), 1, kMaxSubdivision);
+    const double weight = area / (k * k);
+    auto splat = [&](double u, double v) {
+      const double w = 1.0 - u - v;
+      const Eigen::Vector2d p = w * coords[a] + u * coords[b] + v * coords[c];
+      addBilinear(grid, p, weight * (w * normals[a] + u * normals[b] + v * normals[c]));
+    };
+    for (int i = 0; i < k; ++i) {
+      for (int j = 0; i + j < k; ++j) {
+        splat((i + 1.0 / 3.0) / k, (j + 1.0 / 3.0) / k);                     // upright
+        if (i + j < k - 1) splat((i + 2.0 / 3.0) / k, (j + 2.0 / 3.0) / k);  // inverted
+      }
+    }
+  }
+}
+
+// The blurred sums read back bilinearly and normalised. Where the chart folds distant parts
+// together the average may turn away: a vertex keeps its own normal where the average is more
+// than acos(min_cos) from it, rather than take a direction the surface does not have there.
+std::vector<Eigen::Vector3d> readNormals(Grid& grid, const std::vector<Eigen::Vector2d>& coords,
+                                         const std::vector<Eigen::Vector3d>& normals,
+                                         double min_cos) {
+  std::vector<Eigen::Vector3d> out(coords.size());
+  for (std::size_t v = 0; v < coords.size(); ++v) {
+    int x = 0, y = 0;
+    double fx = 0.0, fy = 0.0;
+    locate(grid, coords[v], x, y, fx, fy);
+    const Eigen::Vector3d sum =
+        (1.0 - fx) * (1.0 - fy) * grid.at(x, y) + fx * (1.0 - fy) * grid.at(x + 1, y) +
+        (1.0 - fx) * fy * grid.at(x, y + 1) + fx * fy * grid.at(x + 1, y + 1);
+    out[v] = sum.norm() > 1e-15 && sum.dot(normals[v]) > min_cos * sum.norm()
+                 ? Eigen::Vector3d(sum.normalized())
+                 : normals[v];
+  }
+  return out;
+}
+
+// The box kernel of half-width `half_m` on cells of `cell`: each cell weighted by the part of it
+// inside [-half, half], so the box's size does not snap to the grid.
+std::vector<double> boxKernel(double half_m, double cell) {
+  const double half = half_m / cell;
+  std::vector<double> kernel(static_cast<std::size_t>(std::ceil(half + 0.5)) + 1);
+  for (std::size_t k = 0; k < kernel.size(); ++k)
+    kernel[k] = std::clamp(half - (static_cast<double>(k) - 0.5), 0.0, 1.0);
+  return kernel;
+}
+
+// The face's yaw psi in the chart, as the controller holds the probe (x = cos psi t1 - sin psi
+// t2): from `length_direction` against the chart's local directions at the vertex nearest the
+// chart origin. 0 when the chart has no local directions.
+double faceYawInChart(const SurfaceChart& chart, const Eigen::Vector3d& length_direction) {
+  const std::size_t n = chart.s.size();
+  if (chart.direction1.size() != n || chart.direction2.size() != n || n == 0) return 0.0;
+  std::size_t centre_vertex = 0;
+  for (std::size_t v = 1; v < n; ++v) {
+    if (chart.s[v].squaredNorm() < chart.s[centre_vertex].squaredNorm()) centre_vertex = v;
+  }
+  return std::atan2(-length_direction.dot(chart.direction2[centre_vertex]),
+                    length_direction.dot(chart.direction1[centre_vertex]));
+}
+
 // The normal of the closest feature: on an edge or a vertex its pseudo-normal, so that a sample
 // on the crest between two faces does not pick one of them by round-off (the field would then
 // not move exactly with the mesh).
@@ -144,18 +261,9 @@ std::vector<Eigen::Vector3d> faceAveragedOrientationNormals(
   // The face's yaw in the chart (psi, as the controller holds it: x = cos psi t1 - sin psi t2),
   // from length_direction at the vertex nearest the chart origin; each key's face then turns
   // with the chart's local directions, as the held probe does.
-  std::size_t centre_vertex = 0;
-  for (std::size_t v = 1; v < n; ++v) {
-    if (chart.s[v].squaredNorm() < chart.s[centre_vertex].squaredNorm()) centre_vertex = v;
-  }
   const bool local_yaw = chart.direction1.size() == n && chart.direction2.size() == n;
-  double cos_psi = 1.0, sin_psi = 0.0;
-  if (local_yaw) {
-    const double psi = std::atan2(-face.length_direction.dot(chart.direction2[centre_vertex]),
-                                  face.length_direction.dot(chart.direction1[centre_vertex]));
-    cos_psi = std::cos(psi);
-    sin_psi = std::sin(psi);
-  }
+  const double psi = faceYawInChart(chart, face.length_direction);
+  const double cos_psi = std::cos(psi), sin_psi = std::sin(psi);
   // One face placement: the face on the plane through `centre` - depth * normal, with its
   // array at psi to the chart's s1 direction at vertex `v`.
   auto faceAverage = [&](QueryScratch& scratch, std::size_t v, const Eigen::Vector3d& normal) {
@@ -226,41 +334,34 @@ std::vector<Eigen::Vector3d> faceAveragedOrientationNormals(
   return averaged;
 }
 
+std::vector<Eigen::Vector3d> boxAveragedOrientationNormals(
+    const geometry::TriangleMesh& mesh, const SurfaceChart& chart,
+    const std::vector<Eigen::Vector3d>& normals, const FaceFootprint& face) {
+  const std::size_t n = normals.size();
+  if (!face.enabled() || chart.s.size() != n || n == 0 || mesh.vertices.size() != n) return normals;
+  // The grid's axes along the face's array and across it: the box is then separable.
+  const double psi = faceYawInChart(chart, face.length_direction);
+  const Eigen::Vector2d along(std::cos(psi), -std::sin(psi)), across(std::sin(psi), std::cos(psi));
+  std::vector<Eigen::Vector2d> coords(n);
+  for (std::size_t v = 0; v < n; ++v)
+    coords[v] = Eigen::Vector2d(chart.s[v].dot(along), chart.s[v].dot(across));
+  // Cells of a twelfth of the width (1 mm for a 12 mm face): the box edges move smoothly.
+  Grid grid = gridOver(
+      coords, 0.5 * Eigen::Vector2d(face.length_m, face.width_m) + Eigen::Vector2d::Constant(1e-3),
+      face.width_m / 12.0);
+  splatTriangles(grid, coords, mesh, normals);
+  blurAxis(grid, boxKernel(0.5 * face.length_m, grid.cell), true);
+  blurAxis(grid, boxKernel(0.5 * face.width_m, grid.cell), false);
+  return readNormals(grid, coords, normals, 0.0);
+}
+
 std::vector<Eigen::Vector3d> smoothOrientationNormals(const geometry::TriangleMesh& mesh,
                                                       const SurfaceChart& chart,
                                                       const std::vector<Eigen::Vector3d>& normals,
                                                       double sigma_m) {
   if (!(sigma_m > 0.0) || chart.s.size() != normals.size() || normals.empty()) return normals;
-  const std::size_t n = normals.size();
-
-  const std::vector<double> area = vertexAreas(mesh);
-
-  Eigen::Vector2d low = chart.s[0], high = chart.s[0];
-  for (const Eigen::Vector2d& s : chart.s) {
-    low = low.cwiseMin(s);
-    high = high.cwiseMax(s);
-  }
-  Grid grid;
-  const double margin = 3.0 * sigma_m;
-  const Eigen::Vector2d extent = high - low + Eigen::Vector2d::Constant(2.0 * margin);
-  grid.cell = std::max(0.5 * sigma_m, extent.maxCoeff() / (kMaxCellsPerSide - 1));
-  grid.origin = low - Eigen::Vector2d::Constant(margin);
-  grid.nx = std::max(2, static_cast<int>(std::ceil(extent.x() / grid.cell)) + 1);
-  grid.ny = std::max(2, static_cast<int>(std::ceil(extent.y() / grid.cell)) + 1);
-  grid.values.assign(static_cast<std::size_t>(grid.nx) * static_cast<std::size_t>(grid.ny),
-                     Eigen::Vector3d::Zero());
-
-  for (std::size_t v = 0; v < n; ++v) {
-    int x = 0, y = 0;
-    double fx = 0.0, fy = 0.0;
-    locate(grid, chart.s[v], x, y, fx, fy);
-    const Eigen::Vector3d weighted = area[v] * normals[v];
-    grid.at(x, y) += (1.0 - fx) * (1.0 - fy) * weighted;
-    grid.at(x + 1, y) += fx * (1.0 - fy) * weighted;
-    grid.at(x, y + 1) += (1.0 - fx) * fy * weighted;
-    grid.at(x + 1, y + 1) += fx * fy * weighted;
-  }
-
+  Grid grid = gridOver(chart.s, Eigen::Vector2d::Constant(3.0 * sigma_m), 0.5 * sigma_m);
+  splatNormals(grid, chart.s, vertexAreas(mesh), normals);
   const int radius = static_cast<int>(std::ceil(3.0 * sigma_m / grid.cell));
   std::vector<double> kernel(static_cast<std::size_t>(radius) + 1);
   for (int k = 0; k <= radius; ++k) {
@@ -269,22 +370,7 @@ std::vector<Eigen::Vector3d> smoothOrientationNormals(const geometry::TriangleMe
   }
   blurAxis(grid, kernel, true);
   blurAxis(grid, kernel, false);
-
-  std::vector<Eigen::Vector3d> smoothed(n);
-  for (std::size_t v = 0; v < n; ++v) {
-    int x = 0, y = 0;
-    double fx = 0.0, fy = 0.0;
-    locate(grid, chart.s[v], x, y, fx, fy);
-    const Eigen::Vector3d sum =
-        (1.0 - fx) * (1.0 - fy) * grid.at(x, y) + fx * (1.0 - fy) * grid.at(x + 1, y) +
-        (1.0 - fx) * fy * grid.at(x, y + 1) + fx * fy * grid.at(x + 1, y + 1);
-    // Where the chart folds distant parts together the average may turn away: keep the vertex's
-    // own normal there rather than a direction the surface does not have.
-    smoothed[v] = sum.norm() > 1e-15 && sum.dot(normals[v]) > 0.5 * sum.norm()
-                      ? Eigen::Vector3d(sum.normalized())
-                      : normals[v];
-  }
-  return smoothed;
+  return readNormals(grid, chart.s, normals, 0.5);
 }
 
 }  // namespace ius::surface

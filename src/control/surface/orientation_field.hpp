@@ -4,10 +4,12 @@
 // of a millimetre-scale sulcus wall is meaningless and, through the position dependence of R_d in
 // J_rho, turns every small orientation error into a large tangential force (curvature x K_eps x
 // eps). The sign of d and the contact geometry keep the exact mesh; only the orientation uses
-// this field. Two builds: an isotropic Gaussian (smoothOrientationNormals), and the normal
-// averaged over the probe's rectangular face (faceAveragedOrientationNormals), which the board
-// selects with scan.orientation_face_* and which starts from the Gaussian one. Both are
-// per-vertex arrays built at ingest, off the RT path; the RT query only interpolates them.
+// this field. The builds: an isotropic Gaussian (smoothOrientationNormals), and the normal
+// averaged over the probe's rectangular face, either of the surface's normals over the face's
+// area (boxAveragedOrientationNormals) or of the tissue under a face resting on it
+// (faceAveragedOrientationNormals); the board selects them with scan.orientation_face_*, and
+// both start from the Gaussian one. All are per-vertex arrays built at ingest, off the RT path;
+// the RT query only interpolates them.
 #include <Eigen/Core>
 #include <vector>
 
@@ -26,6 +28,18 @@ std::vector<Eigen::Vector3d> smoothOrientationNormals(const geometry::TriangleMe
                                                       const SurfaceChart& chart,
                                                       const std::vector<Eigen::Vector3d>& normals,
                                                       double sigma_m);
+
+// The surface's normal averaged over the probe face's rectangle (FaceFootprint::Model::kArea): the
+// area-weighted `normals` are splatted on a chart grid whose axes follow the face (its yaw psi to
+// the chart's s1 direction taken at the chart origin, as in faceAveragedOrientationNormals), box-
+// filtered over length_m x width_m (two running passes) and read back bilinearly. This is what a
+// face-averaged truth over a height field measures (the mean of the normals under the face),
+// anisotropic as the face is, in milliseconds for a 100k-triangle mesh. Over a fold narrower
+// than the face it includes the fold's walls, which a face resting on the crowns does not touch
+// (the kResting model below). A disabled face returns `normals` unchanged.
+std::vector<Eigen::Vector3d> boxAveragedOrientationNormals(
+    const geometry::TriangleMesh& mesh, const SurfaceChart& chart,
+    const std::vector<Eigen::Vector3d>& normals, const FaceFootprint& face);
 
 // The orientation a flat probe face can have: the tissue's normal averaged over the face, as the
 // closed-loop figures measure alignment (sim::procedure ClosedLoopRig::faceAveragedTissueNormal):

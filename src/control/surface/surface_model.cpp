@@ -147,7 +147,9 @@ SurfaceBuildResult buildSurfaceModel(geometry::TriangleMesh mesh,
     }
     // The face-averaged orientation field averages the exact mesh the probe touches: keep it
     // when the envelope or the subdivision replaces it below.
-    if (params.orientation_face.enabled() && (params.envelope || params.smooth_max_edge_m > 0.0)) {
+    if (params.orientation_face.enabled() &&
+        params.orientation_face.model == FaceFootprint::Model::kResting &&
+        (params.envelope || params.smooth_max_edge_m > 0.0)) {
       tissue_mesh = mesh;
     }
     if (params.envelope) {
@@ -378,7 +380,13 @@ SurfaceBuildResult buildSurfaceModel(geometry::TriangleMesh mesh,
     }
     model->preparation = preparation;
     model->mesh = std::move(mesh);
-    if (params.orientation_face.enabled()) {
+    if (params.orientation_face.enabled() &&
+        params.orientation_face.model == FaceFootprint::Model::kArea) {
+      const auto face_start = std::chrono::steady_clock::now();
+      model->orientation_normals = boxAveragedOrientationNormals(
+          model->mesh, model->chart, model->orientation_normals, params.orientation_face);
+      model->build_timings.orientation_ms += millisecondsSince(face_start);
+    } else if (params.orientation_face.enabled()) {
       // The face-averaged field (orientation_field.hpp) from the Gaussian one: closest points
       // on the exact mesh, which is this model's own unless the preparation replaced it (then
       // a model of the kept copy, with no preparation of its own, charted like this one).

@@ -120,9 +120,13 @@ ClosedLoopRig::ClosedLoopRig(const RigOptions& options) : board_(rigBoard(option
   }
   // The tissue touches the exact mesh (no smoothing of any kind); the controller's surface is
   // prepared as ius-control prepares a published mesh (the board's scan section).
-  const surface::SurfaceBuildParams build = surface::buildParamsFromBoard(board_, offset + start);
+  surface::SurfaceBuildParams build = surface::buildParamsFromBoard(board_, offset + start);
+  // A face-averaged field is built for the yaw the probe holds: here the home posture's, with
+  // the array along its probe x (the board's length_direction is the procedure's).
+  build.orientation_face.length_direction = tcp.linear().col(0);
   surface::SurfaceBuildParams exact = build;
   exact.orientation_smoothing_m = 0.0;
+  exact.orientation_face = {};
   exact.smooth_max_edge_m = 0.0;
   exact.envelope.reset();
   const surface::SurfaceBuildResult truth = surface::buildSurfaceModel(std::move(mesh), exact);
