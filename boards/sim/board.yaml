@@ -90,7 +90,7 @@ scan:                           # how a mesh becomes the scanning surface; rho_d
   smooth_max_edge_m: 0.003        # Loop-subdivide a coarser mesh until its mean edge is below
   envelope_bridge_radius_m: 0     # > 0: scan the envelope a probe face rests on (real cortex: 0.006)
   # The orientation field: the normals averaged over the probe's 40 x 12 mm face (orientation_
-  # field.hpp, model `area`: a box over the chart, 0.1 s of ingest on the perceived mesh), its
+  # field.hpp, model `area`: a box over the chart, 11 ms for 80k triangles at ingest), its
   # array along base x as ius run holds the probe. `resting` (closest points of a face resting on
   # the crowns) takes 30 s there and, at eps 60, is unstable over the real cortex cap.
   orientation_face_length_m: 0.04

@@ -4,8 +4,10 @@
 // alignment against the tissue normal averaged over the probe face <= 2 deg RMS, the largest
 // one-cycle torque change <= twice the plane's on the same scan, no safety intervention; and the
 // hold the same d and alignment bounds. The controller scans the cap's envelope
-// (envelope_surface.hpp), as cortexCapRigOptions sets the board. The alignment bound is not met
-// yet (7.7 deg RMS): it is reported with CHECK_NOFAIL.
+// (envelope_surface.hpp), as cortexCapRigOptions sets the board. With the board's face-averaged
+// field the dome meets every bound (alignment 0.8 deg hold, 1.9 raster); on the real cap the
+// alignment is not met yet (15 deg hold, 8.5 raster: the field averages the envelope's area, the
+// truth the tissue's crowns under a resting face): it is reported with CHECK_NOFAIL.
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -61,14 +63,21 @@ bool readCap(ius::geometry::TriangleMesh& cap) {
   return true;
 }
 
-void checkBounds(const ScanFigures& f, double plane_step) {
+enum class Alignment { kAsserted, kReported };
+
+void checkBounds(const ScanFigures& f, double plane_step, Alignment alignment) {
   CHECK(f.safety_events == 0);
   CHECK(f.hold.d_error_rms_m <= 0.5e-3);
-  // Not met yet on the real cap (7.7 deg): reported, not failed (see the issue's closing note).
-  CHECK_NOFAIL(f.hold.alignment_rms_deg <= 2.0);
   CHECK(f.raster.path_m > 0.04);  // both lines and the step between them
   CHECK(f.raster.d_error_rms_m <= 0.5e-3);
-  CHECK_NOFAIL(f.raster.alignment_rms_deg <= 2.0);
+  if (alignment == Alignment::kAsserted) {
+    CHECK(f.hold.alignment_rms_deg <= 2.0);
+    CHECK(f.raster.alignment_rms_deg <= 2.0);
+  } else {
+    // Not met yet on the real cap: reported, not failed (see the issue's closing note).
+    CHECK_NOFAIL(f.hold.alignment_rms_deg <= 2.0);
+    CHECK_NOFAIL(f.raster.alignment_rms_deg <= 2.0);
+  }
   CHECK(f.raster.max_torque_step_nm <= 2.0 * plane_step);
 }
 
@@ -83,8 +92,8 @@ TEST_CASE("cortex cap closed loop: hold and raster on the real cap against the c
   const double plane_step = scan("plane", plane).raster.max_torque_step_nm;
   RigOptions dome;  // the same figures on the dome, beside the cap's
   dome.phantom = Phantom::kDome;
-  checkBounds(scan("dome", dome), plane_step);
+  checkBounds(scan("dome", dome), plane_step, Alignment::kAsserted);
   const RigOptions real = ius::procedure::cortexCapRigOptions(
       std::make_shared<const ius::geometry::TriangleMesh>(std::move(cap)));
-  checkBounds(scan("cortex cap", real), plane_step);
+  checkBounds(scan("cortex cap", real), plane_step, Alignment::kReported);
 }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <random>
 
 #include "control/surface/closest_point.hpp"
@@ -256,6 +257,9 @@ TEST_CASE("face field (area): the mean of the normals over the face's rectangle,
   const auto model =
       buildFace(mesh, FaceModel::kArea, Vector3d::Zero(), length_direction, Vector3d::UnitX(), 0.0);
   REQUIRE(model->mesh.vertices.size() == mesh.vertices.size());
+  std::cout << "[face field] area model over " << model->mesh.triangles.size()
+            << " triangles: orientation field built in " << model->build_timings.orientation_ms
+            << " ms\n";
   std::vector<double> area(mesh.vertices.size(), 0.0);
   for (const Eigen::Vector3i& t : model->mesh.triangles) {
     const auto& m = model->mesh.vertices;
