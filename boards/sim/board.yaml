@@ -28,11 +28,11 @@ gains:
   surface:
     # d at 1500 N/m: the joint friction the feed-forward leaves (it runs on the setpoint's joint
     # velocity, not the arm's self-motion) pushes about 68 N s/m x the probe's vertical speed;
-    # at 600 N/m that was 0.6 mm of |d - d_eq| in ius run, at 1500 N/m 0.3 mm. eps at 60 Nm/rad:
-    # the probe against its own field in ius run 1.3 deg RMS (40: 1.9, 50: 1.5); over the
-    # face-averaged field the real cortex cap's one-cycle torque step stays 1.4x the plane's
+    # at 600 N/m that was 0.6 mm of |d - d_eq| in ius run, at 1500 N/m 0.3 mm. eps at 80 Nm/rad:
+    # the probe against its own field in ius run 1.0 deg RMS (40: 1.9, 60: 1.3); over the
+    # face-averaged field the real cortex cap's one-cycle torque step stays 1.5x the plane's
     # (tests/sim cortex; over the 14 mm Gaussian 60 gave 2.1x, past the bound of 2x).
-    stiffness: [800, 800, 1500, 60, 60, 10]   # s1, s2, d (N/m); eps (Nm/rad)
+    stiffness: [800, 800, 1500, 80, 80, 10]   # s1, s2, d (N/m); eps (Nm/rad)
     damping_ratio: 0.8
   joint:
     stiffness: [600, 600, 600, 600, 250, 150, 50]

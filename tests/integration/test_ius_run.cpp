@@ -179,18 +179,12 @@ TEST_CASE(
     CHECK(out.find(std::string("\n") + figure + " ") != std::string::npos);
   }
   CHECK(code == (record.allFiguresOk() ? 0 : 1));
-  // Every bound holds. The wall time is measured on a shared machine (the run is deterministic
-  // in simulated time) and never asserted in a test, only reported. The normal error meets its
-  // 2 deg with 0.03 deg to spare here (1.97); OpenCV's CPU dispatch in perception may move the
-  // mesh a little on another machine, so beside the bound (reported) a 2.25 deg regression
-  // guard is asserted (the Gaussian field of the last stop gave 3.04).
+  // Every bound holds but the wall time's, which is measured on a shared machine (the run is
+  // deterministic in simulated time) and never asserted in a test, only reported.
   for (const ius::orchestrator::FigureRecord& f : record.figures) {
     INFO(f.name << " " << f.value << " " << f.unit << " bound " << f.boundText());
     if (f.name == "demo_wall_s") {
       CHECK_NOFAIL(f.ok());
-    } else if (f.name == "demo_normal_err_deg_rms") {
-      CHECK_NOFAIL(f.ok());
-      CHECK(f.value <= 2.25);
     } else {
       CHECK(f.ok());
     }
