@@ -167,7 +167,9 @@ class ReportTest(unittest.TestCase):
                                    delta=abs(figure["value"]) * 1e-3, msg=matching[0])
             self.assertEqual(cells[2], figure["unit"])
             self.assertIn(figure["bound"] or "reported", matching[0])
-            self.assertEqual(cells[-1], "OK" if figure["ok"] else "FAILED", matching[0])
+            # A figure without a bound is not ticked: it says so.
+            expected = ("no bound" if not figure["bound"] else "OK") if figure["ok"] else "FAILED"
+            self.assertTrue(matching[0].endswith(expected), matching[0])
         failed = [f["name"] for f in figures if not f["ok"]]
         verdict = text.split("Board")[0]
         self.assertIn(f"FAILED: {len(failed)} of {len(figures)} figures out of bounds", verdict)

@@ -298,8 +298,10 @@ std::string Procedure::approach() {
   progress_.update(60, "over the first point");
   link().command(line);
   link().runUntil("approach", ControlLink::idle, kWaitStepS, 20.0);
-  return "probe " + std::to_string(board_.scan.pattern.approach_height_m * 1e3) + " mm over (" +
-         std::to_string(first.x() * 1e3) + ", " + std::to_string(first.y() * 1e3) + ") mm";
+  char message[96];
+  std::snprintf(message, sizeof(message), "probe %.1f mm over (s1, s2) = (%.1f, %.1f) mm",
+                board_.scan.pattern.approach_height_m * 1e3, first.x() * 1e3, first.y() * 1e3);
+  return message;
 }
 
 std::optional<double> Procedure::clearHeight(double tcp_z) const {
