@@ -22,6 +22,9 @@ struct Grid {
   Eigen::Vector2d origin = Eigen::Vector2d::Zero();
   std::vector<Eigen::Vector3d> values;
   Eigen::Vector3d& at(int x, int y) { return values[static_cast<std::size_t>(y * nx + x)]; }
+  const Eigen::Vector3d& at(int x, int y) const {
+    return values[static_cast<std::size_t>(y * nx + x)];
+  }
 };
 
 // Bilinear cell coordinates of s: the lower-left cell and the fractions inside it.
@@ -143,7 +146,8 @@ void splatTriangles(Grid& grid, const std::vector<Eigen::Vector2d>& coords,
 // The blurred sums read back bilinearly and normalised. Where the chart folds distant parts
 // together the average may turn away: a vertex keeps its own normal where the average is more
 // than acos(min_cos) from it, rather than take a direction the surface does not have there.
-std::vector<Eigen::Vector3d> readNormals(Grid& grid, const std::vector<Eigen::Vector2d>& coords,
+std::vector<Eigen::Vector3d> readNormals(const Grid& grid,
+                                         const std::vector<Eigen::Vector2d>& coords,
                                          const std::vector<Eigen::Vector3d>& normals,
                                          double min_cos) {
   std::vector<Eigen::Vector3d> out(coords.size());
