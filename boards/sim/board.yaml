@@ -30,7 +30,7 @@ gains:
     # velocity, not the arm's self-motion) pushes about 68 N s/m x the probe's vertical speed;
     # at 600 N/m that was 0.6 mm of |d - d_eq| in ius run, at 1500 N/m 0.3 mm. eps at 80 Nm/rad:
     # the probe against its own field in ius run 1.0 deg RMS (40: 1.9, 60: 1.3); over the
-    # face-averaged field the real cortex cap's one-cycle torque step stays 1.5x the plane's
+    # face-averaged field the real cortex cap's one-cycle torque step stays 1.6x the plane's
     # (tests/sim cortex; over the 14 mm Gaussian 60 gave 2.1x, past the bound of 2x).
     stiffness: [800, 800, 1500, 80, 80, 10]   # s1, s2, d (N/m); eps (Nm/rad)
     damping_ratio: 0.8
