@@ -5,8 +5,8 @@
 // one-cycle torque change <= twice the plane's on the same scan, no safety intervention; and the
 // hold the same d and alignment bounds. The controller scans the cap's envelope
 // (envelope_surface.hpp), as cortexCapRigOptions sets the board. With the board's face-averaged
-// field the dome meets every bound (alignment 0.8 deg hold, 1.8 raster); on the real cap the
-// alignment is not met yet (12.9 deg hold, 7.9 raster: the field averages the envelope's area, the
+// field the dome meets every bound (alignment 0.8 deg hold, 1.6 raster); on the real cap the
+// alignment is not met yet (12.5 deg hold, 7.8 raster: the field averages the envelope's area, the
 // truth the tissue's crowns under a resting face): it is reported with CHECK_NOFAIL.
 #include <algorithm>
 #include <cmath>

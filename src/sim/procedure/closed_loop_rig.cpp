@@ -254,7 +254,9 @@ surface::SurfacePoint ClosedLoopRig::tissuePoint(const Eigen::Vector3d& tcp) {
 
 Eigen::Vector3d ClosedLoopRig::faceAveragedTissueNormal(const Eigen::Isometry3d& tcp) {
   const board::TissueContact& face = board_.plant->tissue;
-  constexpr int kAlong = 9, kAcross = 3;
+  // 1 mm apart, as ius run's truth (orchestrator/run/scan_truth.cpp): 9 x 3 points alias the
+  // folds (the dome's raster 1.84 deg on 9 x 3, 1.65 converged).
+  constexpr int kAlong = 41, kAcross = 13;
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (int i = 0; i < kAlong; ++i) {
     for (int j = 0; j < kAcross; ++j) {
