@@ -290,7 +290,7 @@ struct Scan {
   // > 0 (both): the orientation field is the tissue's normal averaged over a probe face of
   // orientation_face_length_m x orientation_face_width_m (its array axis along
   // orientation_face_length_direction at the chart origin, base frame; the face
-  // orientation_face_depth_m into the surface), computed at ingest on the exact mesh
+  // orientation_face_depth_m into the surface, for `resting`), computed at ingest
   // (control/surface/orientation_field.hpp). 0 (the default): the Gaussian above alone.
   double orientation_face_length_m = 0.0;
   double orientation_face_width_m = 0.0;
