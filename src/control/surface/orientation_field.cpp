@@ -71,15 +71,22 @@ std::vector<double> vertexAreas(const geometry::TriangleMesh& mesh) {
   return area;
 }
 
-// A grid over `coords` (chart coordinates, or the face's rotation of them) with `margin` around
-// them, cells of at least `cell` and at most kMaxCellsPerSide per side, zeroed.
-Grid gridOver(const std::vector<Eigen::Vector2d>& coords, const Eigen::Vector2d& margin,
-              double cell) {
-  Eigen::Vector2d low = coords[0], high = coords[0];
+// The bounding box of non-empty `coords`.
+void bounds(const std::vector<Eigen::Vector2d>& coords, Eigen::Vector2d& low,
+            Eigen::Vector2d& high) {
+  low = high = coords[0];
   for (const Eigen::Vector2d& s : coords) {
     low = low.cwiseMin(s);
     high = high.cwiseMax(s);
   }
+}
+
+// A grid over `coords` (chart coordinates, or the face's rotation of them) with `margin` around
+// them, cells of at least `cell` and at most kMaxCellsPerSide per side, zeroed.
+Grid gridOver(const std::vector<Eigen::Vector2d>& coords, const Eigen::Vector2d& margin,
+              double cell) {
+  Eigen::Vector2d low, high;
+  bounds(coords, low, high);
   Grid grid;
   const Eigen::Vector2d extent = high - low + 2.0 * margin;
   grid.cell = std::max(cell, extent.maxCoeff() / (kMaxCellsPerSide - 1));
@@ -227,11 +234,8 @@ std::vector<Eigen::Vector3d> faceAveragedOrientationNormals(
 
   // The average changes over the face's width, not over the mesh's edges: evaluate it at key
   // vertices, one per chart cell of a quarter of the width, and interpolate.
-  Eigen::Vector2d low = chart.s[0], high = chart.s[0];
-  for (const Eigen::Vector2d& p : chart.s) {
-    low = low.cwiseMin(p);
-    high = high.cwiseMax(p);
-  }
+  Eigen::Vector2d low, high;
+  bounds(chart.s, low, high);
   Grid keys;
   keys.cell = std::max(0.25 * face.width_m, (high - low).maxCoeff() / (kMaxCellsPerSide - 2));
   keys.origin = low - Eigen::Vector2d::Constant(0.5 * keys.cell);  // cell centres on a lattice

@@ -380,33 +380,33 @@ SurfaceBuildResult buildSurfaceModel(geometry::TriangleMesh mesh,
     }
     model->preparation = preparation;
     model->mesh = std::move(mesh);
-    if (params.orientation_face.enabled() &&
-        params.orientation_face.model == FaceFootprint::Model::kArea) {
+    if (params.orientation_face.enabled()) {
+      // The face-averaged field (orientation_field.hpp) from the Gaussian one.
       const auto face_start = std::chrono::steady_clock::now();
-      model->orientation_normals = boxAveragedOrientationNormals(
-          model->mesh, model->chart, model->orientation_normals, params.orientation_face);
-      model->build_timings.orientation_ms += millisecondsSince(face_start);
-    } else if (params.orientation_face.enabled()) {
-      // The face-averaged field (orientation_field.hpp) from the Gaussian one: closest points
-      // on the exact mesh, which is this model's own unless the preparation replaced it (then
-      // a model of the kept copy, with no preparation of its own, charted like this one).
-      const auto face_start = std::chrono::steady_clock::now();
-      std::shared_ptr<const SurfaceModel> tissue;
-      if (tissue_mesh) {
-        SurfaceBuildParams exact;
-        exact.limits = params.limits;
-        exact.chart = chart_params;
-        exact.max_flipped_fraction_in_focus = 1.0;  // only its closest points are used
-        const SurfaceBuildResult built = buildSurfaceModel(std::move(*tissue_mesh), exact);
-        if (!built.ok()) {
-          result.error = "orientation_face: the exact mesh: " + built.error;
-          return result;
+      if (params.orientation_face.model == FaceFootprint::Model::kArea) {
+        model->orientation_normals = boxAveragedOrientationNormals(
+            model->mesh, model->chart, model->orientation_normals, params.orientation_face);
+      } else {
+        // Closest points on the exact mesh, which is this model's own unless the preparation
+        // replaced it (then a model of the kept copy, with no preparation of its own, charted
+        // like this one).
+        std::shared_ptr<const SurfaceModel> tissue;
+        if (tissue_mesh) {
+          SurfaceBuildParams exact;
+          exact.limits = params.limits;
+          exact.chart = chart_params;
+          exact.max_flipped_fraction_in_focus = 1.0;  // only its closest points are used
+          const SurfaceBuildResult built = buildSurfaceModel(std::move(*tissue_mesh), exact);
+          if (!built.ok()) {
+            result.error = "orientation_face: the exact mesh: " + built.error;
+            return result;
+          }
+          tissue = built.model;
         }
-        tissue = built.model;
+        model->orientation_normals =
+            faceAveragedOrientationNormals(model->mesh, model->chart, model->orientation_normals,
+                                           tissue ? *tissue : *model, params.orientation_face);
       }
-      model->orientation_normals =
-          faceAveragedOrientationNormals(model->mesh, model->chart, model->orientation_normals,
-                                         tissue ? *tissue : *model, params.orientation_face);
       model->build_timings.orientation_ms += millisecondsSince(face_start);
     }
     model->build_timings.total_ms = millisecondsSince(build_start);

@@ -33,18 +33,6 @@ board::JointArray homePosture() {
   return q;
 }
 
-board::Board rigBoard(const RigOptions& options) {
-  const std::string& board_dir = options.board_dir;
-  // Empty: the sim board of the source tree this was built from (tests, demo from a checkout).
-  board::Board board =
-      board::loadBoard(board_dir.empty() ? std::string(IUS_SOURCE_BOARDS_DIR) + "/sim" : board_dir);
-  // A coarser face grid than the board's (same stiffness per area): fast enough for ASan runs.
-  board.plant->tissue.samples_length = 10;
-  board.plant->tissue.samples_width = 3;
-  if (options.adjust_board) options.adjust_board(board);
-  return board;
-}
-
 // The phantom in its own frame, and the point where the scan starts: its top, or on the dome
 // the point near the top whose normal is closest to vertical (the probe starts aligned with it,
 // as after the approach of a real procedure).
@@ -91,6 +79,18 @@ geometry::TriangleMesh phantomMesh(const RigOptions& options, Eigen::Vector3d& s
 }
 
 }  // namespace
+
+board::Board rigBoard(const RigOptions& options) {
+  const std::string& board_dir = options.board_dir;
+  // Empty: the sim board of the source tree this was built from (tests, demo from a checkout).
+  board::Board board =
+      board::loadBoard(board_dir.empty() ? std::string(IUS_SOURCE_BOARDS_DIR) + "/sim" : board_dir);
+  // A coarser face grid than the board's (same stiffness per area): fast enough for ASan runs.
+  board.plant->tissue.samples_length = 10;
+  board.plant->tissue.samples_width = 3;
+  if (options.adjust_board) options.adjust_board(board);
+  return board;
+}
 
 ClosedLoopRig::ClosedLoopRig(const RigOptions& options) : board_(rigBoard(options)), io_(board_) {
   if (options.bring_up && !(options.start_height_m > core::ControlCore::kTareClearance)) {

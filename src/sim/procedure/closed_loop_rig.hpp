@@ -60,6 +60,10 @@ struct RigOptions {
   std::shared_ptr<const geometry::TriangleMesh> controller_mesh;
 };
 
+// The board a rig runs on: options.board_dir (empty: the source tree's sim board) with a coarse
+// face grid for the plant and options.adjust_board applied.
+board::Board rigBoard(const RigOptions& options);
+
 class ClosedLoopRig {
  public:
   // Throws std::runtime_error when the surface cannot be built or the bring-up fails.

@@ -25,9 +25,8 @@ RigOptions cortexCapRigOptions(std::shared_ptr<const geometry::TriangleMesh> cap
   for (const Eigen::Vector3d& v : cap->vertices) {
     if (v.z() > top.z()) top = v;
   }
-  // The field as the rig builds it: the sim board (its face-averaged field) with the changes.
-  board::Board board = board::loadBoard(std::string(IUS_SOURCE_BOARDS_DIR) + "/sim");
-  options.adjust_board(board);
+  // The field on the board the rig runs on (its face-averaged field) with the changes.
+  const board::Board board = rigBoard(options);
   const surface::SurfaceBuildResult field =
       surface::buildSurfaceModel(*cap, surface::buildParamsFromBoard(board, top));
   if (field.ok()) {
